@@ -1,0 +1,23 @@
+"""DDPG in TensorFlow 2 / Keras 3, shaped like the tutorial the course follows."""
+
+from ddpg_tf.agent import DDPGAgent, soft_update
+from ddpg_tf.networks import Actor, Critic
+from ddpg_tf.noise import GaussianNoise, OrnsteinUhlenbeckNoise
+from ddpg_tf.plotting import moving_average, plot_rewards
+from ddpg_tf.replay_buffer import ReplayBuffer
+from ddpg_tf.training import test_agent, train
+
+__all__ = [
+    "Actor",
+    "Critic",
+    "DDPGAgent",
+    "GaussianNoise",
+    "OrnsteinUhlenbeckNoise",
+    "ReplayBuffer",
+    "moving_average",
+    "plot_rewards",
+    "soft_update",
+    "test_agent",
+    "train",
+]
+__version__ = "0.1.0"

@@ -1,0 +1,46 @@
+"""The tutorial's training figure, with a moving average to read the trend."""
+
+from __future__ import annotations
+
+import os
+from typing import Sequence
+
+import numpy as np
+from matplotlib.figure import Figure
+
+
+def moving_average(values: Sequence[float], window: int = 10) -> np.ndarray:
+    """Mean of the last ``window`` values at each point (fewer at the start), like the progress line."""
+    values = np.asarray(values, dtype=np.float64)
+    cumulative = np.concatenate([[0.0], np.cumsum(values)])
+    ends = np.arange(1, len(values) + 1)
+    starts = np.maximum(0, ends - window)
+    return (cumulative[ends] - cumulative[starts]) / (ends - starts)
+
+
+def plot_rewards(
+    history: Sequence[float],
+    path: str | os.PathLike | None = "ddpg_training.png",
+    title: str = "DDPG Training on Pendulum-v1",
+    window: int = 10,
+) -> Figure:
+    """Reward per episode (x: Episode, y: Total Reward), saved to ``path`` unless it is None.
+
+    Uses a bare ``Figure`` so that it works without a display; Jupyter shows the
+    returned figure inline.
+    """
+    figure = Figure(figsize=(8, 4.5))
+    axes = figure.subplots()
+    episodes = np.arange(len(history))
+    axes.plot(episodes, history, alpha=0.5, label="episode reward")
+    if len(history):
+        axes.plot(episodes, moving_average(history, window), linewidth=2, label=f"average of last {window}")
+    axes.set_title(title)
+    axes.set_xlabel("Episode")
+    axes.set_ylabel("Total Reward")
+    axes.grid(alpha=0.3)
+    axes.legend()
+    figure.tight_layout()
+    if path is not None:
+        figure.savefig(path, dpi=100)
+    return figure
