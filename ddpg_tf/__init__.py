@@ -1,5 +1,11 @@
 """DDPG in TensorFlow 2 / Keras 3, shaped like the tutorial the course follows."""
 
+import os
+
+# TensorFlow prints a page of C++ start-up notices; keep the course output readable.
+# Set TF_CPP_MIN_LOG_LEVEL yourself before importing to see them.
+os.environ.setdefault("TF_CPP_MIN_LOG_LEVEL", "2")
+
 from ddpg_tf.agent import DDPGAgent, soft_update
 from ddpg_tf.networks import Actor, Critic
 from ddpg_tf.noise import GaussianNoise, OrnsteinUhlenbeckNoise

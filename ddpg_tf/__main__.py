@@ -1,0 +1,3 @@
+from ddpg_tf.cli import main
+
+main()
