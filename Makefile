@@ -4,7 +4,7 @@ VENV ?= .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed-$(shell cksum requirements.txt | cut -d' ' -f1)
 
-.PHONY: install train test lab benchmark learning-results lint clean
+.PHONY: install train test lab notebooks benchmark learning-results lint clean
 
 $(STAMP): requirements.txt pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -22,6 +22,10 @@ train: install
 ## Everything CI runs.
 test: install
 	$(PY) -m pytest
+
+## Re-execute every course notebook in full (real runs) and write the outputs into the .ipynb files.
+notebooks: install
+	DDPG_QUICK=0 $(PY) tools/execute_notebooks.py notebooks/[0-9]*.py
 
 lab: install
 	$(PY) -m pip install --quiet jupyterlab==4.6.6

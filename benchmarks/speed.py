@@ -52,8 +52,24 @@ def ddpg_tf_steps_per_second(episodes: int, update_every: int) -> float:
     return len(history) * 200 / (time.perf_counter() - start)
 
 
-def gradient_step_ms(num_updates: int, calls: int = 20) -> float:
-    """Mean time of one gradient step at batch 64 when ``num_updates`` share a call."""
+def sb3_steps_per_second(episodes: int) -> float:
+    """Stable-Baselines3's DDPG (PyTorch) with the tutorial's settings; needs requirements-sb3.txt."""
+    from stable_baselines3 import DDPG
+    from stable_baselines3.common.noise import NormalActionNoise
+
+    model = DDPG("MlpPolicy", gym.make("Pendulum-v1"), learning_rate=1e-3, buffer_size=100000,
+                 learning_starts=64, batch_size=64, tau=0.005, gamma=0.99, train_freq=1, gradient_steps=1,
+                 action_noise=NormalActionNoise(np.zeros(1), 0.2 * np.ones(1)),
+                 policy_kwargs={"net_arch": [400, 300]}, seed=0, device="cpu")  # fmt: skip
+    model.learn(200)  # warm-up, as for the others
+    start = time.perf_counter()
+    model.learn(episodes * 200, reset_num_timesteps=False)
+    return episodes * 200 / (time.perf_counter() - start)
+
+
+def gradient_step_ms(num_updates: int) -> float:
+    """Mean time of one gradient step at batch 64 when ``num_updates`` share a call (1000 steps timed)."""
+    calls = max(1, 1000 // num_updates)
     agent = DDPGAgent(3, 1, 2.0, seed=0)
     rng = np.random.default_rng(0)
     for _ in range(1000):
@@ -97,6 +113,7 @@ def main() -> None:
     parser.add_argument("--reference-episodes", type=int, default=2, help="timed episodes of the eager original")
     parser.add_argument("--episodes", type=int, default=10, help="timed episodes of each ddpg_tf setting")
     parser.add_argument("--json", type=Path, help="also write the results to this file")
+    parser.add_argument("--sb3", action="store_true", help="also time Stable-Baselines3's DDPG (optional extra)")
     args = parser.parse_args()
 
     print(f"machine: {platform.machine()}, {os.cpu_count()} cores, TensorFlow {tf.__version__}", flush=True)
@@ -108,6 +125,10 @@ def main() -> None:
         results[f"update_every_{update_every}_steps_per_s"] = rate
         results[f"update_every_{update_every}_speedup"] = rate / reference
         print(f"ddpg_tf {label:24s}{rate:7.1f} env steps/s  ({rate / reference:.1f}x)", flush=True)
+    if args.sb3:
+        rate = sb3_steps_per_second(args.episodes)
+        results.update(sb3_steps_per_s=rate, sb3_speedup=rate / reference)
+        print(f"Stable-Baselines3 DDPG (PyTorch)  {rate:7.1f} env steps/s  ({rate / reference:.1f}x)", flush=True)
     for n in (1, 50):
         ms = gradient_step_ms(n)
         results[f"gradient_step_ms_{n}_per_call"] = ms

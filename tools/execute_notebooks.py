@@ -1,0 +1,48 @@
+"""Execute course notebooks from their ``.py`` scripts and write the outputs into the ``.ipynb``.
+
+The ``.py`` (jupytext percent format) is the file people edit; this runs it in a
+fresh kernel, in the notebook's own folder, and saves the executed notebook beside
+it, so both files of the pair hold the same cells.
+
+    python tools/execute_notebooks.py notebooks/*.py          # full runs (make notebooks)
+    DDPG_QUICK=1 python tools/execute_notebooks.py notebooks/01_*.py   # a quick look
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+import jupytext
+import nbclient
+
+KERNELSPEC = {"name": "python3", "display_name": "Python 3 (ipykernel)", "language": "python"}
+
+
+def execute(script: Path, timeout: int) -> float:
+    notebook = jupytext.read(script)
+    notebook.metadata["kernelspec"] = KERNELSPEC
+    start = time.perf_counter()
+    client = nbclient.NotebookClient(
+        notebook, timeout=timeout, kernel_name="python3", resources={"metadata": {"path": str(script.parent)}}
+    )
+    client.execute()
+    jupytext.write(notebook, script.with_suffix(".ipynb"))
+    return time.perf_counter() - start
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("scripts", type=Path, nargs="+")
+    parser.add_argument("--timeout", type=int, default=3600, help="seconds per cell")
+    args = parser.parse_args()
+    for script in args.scripts:
+        print(f"executing {script} ...", flush=True)
+        seconds = execute(script, args.timeout)
+        print(f"  wrote {script.with_suffix('.ipynb')} in {seconds:.0f} s", flush=True)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
