@@ -15,8 +15,9 @@ from __future__ import annotations
 
 import json
 import os
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any
 
 import keras
 import numpy as np
@@ -127,7 +128,7 @@ class DDPGAgent:
         return Actor(self.action_dim, self.action_high, self.action_low, hidden_units, layer_norm)
 
     @classmethod
-    def from_env(cls, env: Any, **hyperparameters: Any) -> "DDPGAgent":
+    def from_env(cls, env: Any, **hyperparameters: Any) -> DDPGAgent:
         """An agent sized for ``env``'s spaces (checked: bounded Box actions, vector states)."""
         state_dim, action_dim, low, high = check_env_spaces(env)
         return cls(state_dim, action_dim, high, low, **hyperparameters)
@@ -254,7 +255,7 @@ class DDPGAgent:
         return folder
 
     @classmethod
-    def load(cls, path: str | os.PathLike) -> "DDPGAgent":
+    def load(cls, path: str | os.PathLike) -> DDPGAgent:
         """Rebuild an agent saved by ``save``; it acts and trains on exactly where it stopped."""
         folder = Path(path)
         config_path = folder / "config.json"

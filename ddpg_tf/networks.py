@@ -6,7 +6,8 @@ copying weights into the target networks, which is the step the tutorial missed.
 
 from __future__ import annotations
 
-from typing import Any, Sequence
+from collections.abc import Sequence
+from typing import Any
 
 import keras
 import numpy as np

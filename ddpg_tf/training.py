@@ -7,7 +7,8 @@ the state it stopped in, so the critic must still bootstrap from it.
 
 from __future__ import annotations
 
-from typing import Any, Callable
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 

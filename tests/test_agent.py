@@ -12,12 +12,14 @@ def filled_agent(n: int = 100, **kwargs) -> DDPGAgent:
     agent = DDPGAgent(3, 1, 2.0, **kwargs)
     rng = np.random.default_rng(1)
     for _ in range(n):
-        agent.buffer.add(rng.normal(size=3), rng.uniform(-2, 2, 1), rng.normal(), rng.normal(size=3), rng.random() < 0.1)
+        done = rng.random() < 0.1
+        agent.buffer.add(rng.normal(size=3), rng.uniform(-2, 2, 1), rng.normal(), rng.normal(size=3), done)
     return agent
 
 
 def all_weights(agent: DDPGAgent) -> list[np.ndarray]:
-    return [w for net in (agent.actor, agent.critic, agent.target_actor, agent.target_critic) for w in net.get_weights()]
+    networks = (agent.actor, agent.critic, agent.target_actor, agent.target_critic)
+    return [w for net in networks for w in net.get_weights()]
 
 
 def test_tutorial_attributes_and_defaults():
@@ -68,7 +70,8 @@ def test_update_waits_for_a_full_batch_then_returns_losses():
 
 def test_soft_update_arithmetic():
     agent = DDPGAgent(3, 1, 2.0, hidden_units=(4,), tau=0.1)
-    for model, value in ((agent.actor, 1.0), (agent.target_actor, 3.0), (agent.critic, -2.0), (agent.target_critic, 0.0)):
+    values = ((agent.actor, 1.0), (agent.target_actor, 3.0), (agent.critic, -2.0), (agent.target_critic, 0.0))
+    for model, value in values:
         model.set_weights([np.full(w.shape, value, np.float32) for w in model.get_weights()])
     agent.update_target_networks()
     for w in agent.target_actor.get_weights():
