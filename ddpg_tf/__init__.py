@@ -8,8 +8,9 @@ os.environ.setdefault("TF_CPP_MIN_LOG_LEVEL", "2")
 
 from ddpg_tf.agent import DDPGAgent, soft_update
 from ddpg_tf.networks import Actor, Critic
-from ddpg_tf.noise import GaussianNoise, OrnsteinUhlenbeckNoise
+from ddpg_tf.noise import GaussianNoise, OrnsteinUhlenbeckNoise, ParameterNoise
 from ddpg_tf.plotting import moving_average, plot_rewards
+from ddpg_tf.prioritized_replay import PrioritizedReplayBuffer, SumTree
 from ddpg_tf.replay_buffer import ReplayBuffer
 from ddpg_tf.training import test_agent, train
 
@@ -19,7 +20,10 @@ __all__ = [
     "DDPGAgent",
     "GaussianNoise",
     "OrnsteinUhlenbeckNoise",
+    "ParameterNoise",
+    "PrioritizedReplayBuffer",
     "ReplayBuffer",
+    "SumTree",
     "moving_average",
     "plot_rewards",
     "soft_update",

@@ -26,6 +26,7 @@ import tensorflow as tf
 from ddpg_tf.checks import action_bounds, as_vector, check_env_spaces
 from ddpg_tf.networks import Actor, Critic, build_actor, build_critic
 from ddpg_tf.noise import NOISE_TYPES
+from ddpg_tf.prioritized_replay import PrioritizedReplayBuffer
 from ddpg_tf.replay_buffer import ReplayBuffer
 
 SAVE_FORMAT = "ddpg_tf-agent"
@@ -61,6 +62,10 @@ class DDPGAgent:
         buffer_capacity: int = 100000,
         hidden_units: Sequence[int] = (400, 300),
         layer_norm: bool = False,
+        prioritized_replay: bool = False,
+        per_alpha: float = 0.6,
+        per_beta: float = 0.4,
+        per_beta_steps: int = 100000,
         jit_compile: bool = True,
         seed: int | None = None,
     ) -> None:
@@ -80,7 +85,8 @@ class DDPGAgent:
             actor_lr=actor_lr, critic_lr=critic_lr, gamma=gamma, tau=tau, noise_stddev=noise_stddev,
             noise_type=noise_type, noise_decay=noise_decay, min_noise_stddev=min_noise_stddev,
             buffer_capacity=buffer_capacity, hidden_units=list(hidden_units), layer_norm=layer_norm,
-            jit_compile=jit_compile, seed=seed,
+            prioritized_replay=prioritized_replay, per_alpha=per_alpha, per_beta=per_beta,
+            per_beta_steps=per_beta_steps, jit_compile=jit_compile, seed=seed,
         )  # fmt: skip
 
         noise_seed, buffer_seed = np.random.SeedSequence(seed).spawn(2) if seed is not None else (None, None)
@@ -99,10 +105,20 @@ class DDPGAgent:
         self.actor_optimizer.build(self.actor.trainable_variables)
         self.critic_optimizer.build(self.critic.trainable_variables)
 
-        self.buffer = ReplayBuffer(buffer_capacity, self.state_dim, self.action_dim, seed=buffer_seed)
+        if prioritized_replay:
+            self.buffer: ReplayBuffer = PrioritizedReplayBuffer(
+                buffer_capacity, self.state_dim, self.action_dim, buffer_seed, per_alpha, per_beta, per_beta_steps
+            )
+        else:
+            self.buffer = ReplayBuffer(buffer_capacity, self.state_dim, self.action_dim, seed=buffer_seed)
         self.noise = NOISE_TYPES[noise_type](
             self.action_dim, noise_stddev, decay=noise_decay, min_stddev=min_noise_stddev, seed=noise_seed
         )
+        # Parameter noise acts through a perturbed copy of the actor, redrawn each episode.
+        self.perturbed_actor: Actor | None = None
+        if self.noise.kind == "parameter":
+            self.perturbed_actor = build_actor(self._make_actor(hidden_units, layer_norm), self.state_dim)
+            self._perturb_actor()
         self._jit_compile = jit_compile
         self._compiled: dict[str, Any] = {}
 
@@ -114,12 +130,16 @@ class DDPGAgent:
         (about 0.25 ms of a 0.4 ms policy call here).
         """
         if name not in self._compiled:
-            if name == "policy":
-                function, specs = self.actor.call, [tf.TensorSpec([None, self.state_dim], tf.float32)]
-            else:
-                width = 2 * self.state_dim + self.action_dim + 2
+            width = 2 * self.state_dim + self.action_dim + 2
+            batch_spec = [tf.TensorSpec([None, None, width], tf.float32), tf.TensorSpec([2], tf.float32)]
+            if name in ("policy", "perturbed_policy"):
+                actor = self.actor if name == "policy" else self.perturbed_actor
+                function, specs = actor.call, [tf.TensorSpec([None, self.state_dim], tf.float32)]
+            elif name == "learn":
+                function, specs = self._learn_steps_graph, batch_spec
+            else:  # "learn_weighted": prioritized replay's importance weights in, TD errors out
                 function = self._learn_steps_graph
-                specs = [tf.TensorSpec([None, None, width], tf.float32), tf.TensorSpec([2], tf.float32)]
+                specs = [*batch_spec, tf.TensorSpec([None, None, 1], tf.float32)]
             compiled = tf.function(function, jit_compile=self._jit_compile)
             self._compiled[name] = compiled.get_concrete_function(*specs)
         return self._compiled[name]
@@ -146,11 +166,19 @@ class DDPGAgent:
 
     # --- acting ---
     def get_action(self, state: Any, add_noise: bool = True) -> np.ndarray:
-        """The actor's action for one state, plus noise if asked, clipped to the bounds."""
+        """The actor's action for one state, plus noise if asked, clipped to the bounds.
+
+        With ``noise_type="parameter"`` the noisy action comes from the perturbed actor instead.
+        """
         state = as_vector(state, self.state_dim, "state")
+        if add_noise and self.perturbed_actor is not None:
+            return self._clip(self._concrete("perturbed_policy")(tf.constant(state[None])).numpy()[0])
         action = self._concrete("policy")(tf.constant(state[None])).numpy()[0]
         if add_noise:
             action = action + self.noise.sample()
+        return self._clip(action)
+
+    def _clip(self, action: np.ndarray) -> np.ndarray:
         return np.clip(action, self.action_low, self.action_high).astype(np.float32)
 
     # --- learning ---
@@ -169,9 +197,17 @@ class DDPGAgent:
         """
         if self.buffer.size() < batch_size:
             return None
-        batches = self.buffer.sample_packed(num_updates, batch_size)
-        rates = np.array([self.gamma, self.tau], dtype=np.float32)
-        critic_loss, actor_loss = self._concrete("learn")(tf.constant(batches), tf.constant(rates))
+        rates = tf.constant(np.array([self.gamma, self.tau], dtype=np.float32))
+        if isinstance(self.buffer, PrioritizedReplayBuffer):
+            # All n batches are drawn before the call, so within one call the
+            # priorities lag by up to n - 1 steps; with update_every=1 they never lag.
+            batches, weights, indices = self.buffer.sample_prioritized(num_updates, batch_size)
+            learn = self._concrete("learn_weighted")
+            critic_loss, actor_loss, td_errors = learn(tf.constant(batches), rates, tf.constant(weights))
+            self.buffer.update_priorities(indices, td_errors.numpy())
+        else:
+            batches = self.buffer.sample_packed(num_updates, batch_size)
+            critic_loss, actor_loss = self._concrete("learn")(tf.constant(batches), rates)
         return float(critic_loss), float(actor_loss)
 
     def bellman_targets(self, rewards: Any, next_states: Any, dones: Any, gamma: Any = None) -> tf.Tensor:
@@ -182,12 +218,15 @@ class DDPGAgent:
         next_q = self.target_critic(next_states, self.target_actor(next_states))
         return rewards + gamma * (1.0 - dones) * next_q
 
-    def _train_step(self, states, actions, rewards, next_states, dones, gamma, tau):
+    def _train_step(self, states, actions, rewards, next_states, dones, gamma, tau, weights=None):
         # The target needs no gradient, so it is computed before the tape starts.
         targets = self.bellman_targets(rewards, next_states, dones, gamma)
         with tf.GradientTape() as tape:
             q_values = self.critic(states, actions)
-            critic_loss = tf.reduce_mean(tf.square(targets - q_values))
+            squared_errors = tf.square(targets - q_values)
+            if weights is not None:  # importance sampling corrects prioritized replay's bias
+                squared_errors = weights * squared_errors
+            critic_loss = tf.reduce_mean(squared_errors)
         critic_vars = self.critic.trainable_variables
         self.critic_optimizer.apply_gradients(zip(tape.gradient(critic_loss, critic_vars), critic_vars))
 
@@ -198,31 +237,69 @@ class DDPGAgent:
 
         soft_update(self.target_actor, self.actor, tau)
         soft_update(self.target_critic, self.critic, tau)
-        return critic_loss, actor_loss
+        return critic_loss, actor_loss, targets - q_values
 
-    def _learn_steps_graph(self, batches, rates):
+    def _learn_steps_graph(self, batches, rates, weights=None):
         gamma, tau = rates[0], rates[1]
         num_steps = tf.shape(batches)[0]
         critic_total = tf.constant(0.0)
         actor_total = tf.constant(0.0)
+        td_errors = tf.TensorArray(tf.float32, size=num_steps)
         for i in tf.range(num_steps):
-            critic_loss, actor_loss = self._train_step(*self.buffer.split(batches[i]), gamma, tau)
+            step_weights = None if weights is None else weights[i]
+            critic_loss, actor_loss, td = self._train_step(
+                *self.buffer.split(batches[i]), gamma, tau, step_weights
+            )
             critic_total += critic_loss
             actor_total += actor_loss
+            if weights is not None:
+                td_errors = td_errors.write(i, td[:, 0])
         steps = tf.cast(num_steps, tf.float32)
-        return critic_total / steps, actor_total / steps
+        if weights is None:
+            return critic_total / steps, actor_total / steps
+        return critic_total / steps, actor_total / steps, td_errors.stack()
 
     def update_target_networks(self) -> None:
         """Soft update of both target networks with rate ``tau``."""
         soft_update(self.target_actor, self.actor, self.tau)
         soft_update(self.target_critic, self.critic, self.tau)
 
-    def end_episode(self) -> None:
-        """Called by ``train`` after each episode: decays the noise and resets it."""
+    def end_episode(self, batch_size: int = 64) -> None:
+        """Called by ``train`` after each episode: decays the noise and resets it.
+
+        With parameter noise, this is also where the perturbation scale adapts (on
+        ``batch_size`` replayed states) and a new perturbed actor is drawn.
+        """
         self.noise.end_episode()
         self.noise.reset()
+        if self.perturbed_actor is not None:
+            if self.buffer.size() >= batch_size:
+                self.noise.adapt(self.perturbation_distance(batch_size))
+            self._perturb_actor()
+
+    def perturbation_distance(self, batch_size: int = 64) -> float:
+        """RMS difference between the actor's and the perturbed actor's actions on replayed states."""
+        if self.perturbed_actor is None:
+            raise ValueError("perturbation_distance needs noise_type='parameter'")
+        states = tf.constant(self.buffer.sample(batch_size)[0])
+        difference = self.actor(states) - self.perturbed_actor(states)
+        return float(tf.sqrt(tf.reduce_mean(tf.square(difference))))
+
+    def _perturb_actor(self) -> None:
+        """Copy the actor into ``perturbed_actor`` with noise on its Dense layers (not on layer norm)."""
+        assert self.perturbed_actor is not None
+        source_layers = [*self.actor.hidden, self.actor.output_layer]
+        target_layers = [*self.perturbed_actor.hidden, self.perturbed_actor.output_layer]
+        for source, target in zip(source_layers, target_layers, strict=True):
+            weights = source.get_weights()
+            if isinstance(source, keras.layers.Dense):
+                weights = self.noise.perturb(weights)
+            target.set_weights(weights)
 
     # --- saving and loading ---
+    def _network_names(self) -> tuple[str, ...]:
+        return NETWORKS + (("perturbed_actor",) if self.perturbed_actor is not None else ())
+
     def save(self, path: str | os.PathLike) -> Path:
         """Write the agent to the folder ``path``: networks, optimizers, buffer and settings.
 
@@ -231,7 +308,7 @@ class DDPGAgent:
         folder = Path(path)
         folder.mkdir(parents=True, exist_ok=True)
         arrays: dict[str, np.ndarray] = {}
-        for name in NETWORKS:
+        for name in self._network_names():
             for i, weight in enumerate(getattr(self, name).get_weights()):
                 arrays[f"{name}/{i}"] = weight
         for name in OPTIMIZERS:
@@ -274,7 +351,7 @@ class DDPGAgent:
         agent.hyperparameters["seed"] = config["hyperparameters"].get("seed")
         try:
             with np.load(folder / "weights.npz") as arrays:
-                for name in NETWORKS:
+                for name in agent._network_names():
                     model = getattr(agent, name)
                     model.set_weights([arrays[f"{name}/{i}"] for i in range(len(model.weights))])
                 for name in OPTIMIZERS:

@@ -87,4 +87,50 @@ class OrnsteinUhlenbeckNoise(GaussianNoise):
         self.value = np.asarray(state["value"], dtype=np.float32)
 
 
-NOISE_TYPES = {cls.kind: cls for cls in (GaussianNoise, OrnsteinUhlenbeckNoise)}
+class ParameterNoise(GaussianNoise):
+    """Adaptive parameter-space noise (Plappert et al. 2017): explore with a perturbed actor.
+
+    Instead of adding noise to each action, the agent acts with a copy of the actor
+    whose weights carry Gaussian noise of scale ``param_stddev``, drawn anew at each
+    episode, so exploration is consistent within an episode. Since a weight scale
+    means nothing in action units, it is adapted: after each episode the distance
+    ``sqrt(mean((actor(s) - perturbed(s))^2))`` on replayed states is compared with
+    the target ``stddev`` (the same knob as Gaussian action noise), and
+    ``param_stddev`` is divided or multiplied by ``adoption``.
+    """
+
+    kind = "parameter"
+
+    def __init__(self, action_dim: int, stddev: float = 0.2, initial_param_stddev: float = 0.1,
+                 adoption: float = 1.01, **kwargs: Any) -> None:  # fmt: skip
+        super().__init__(action_dim, stddev, **kwargs)
+        if initial_param_stddev <= 0 or adoption <= 1.0:
+            raise ValueError("need initial_param_stddev > 0 and adoption > 1")
+        self.param_stddev = float(initial_param_stddev)
+        self.adoption = float(adoption)
+        self.last_distance: float | None = None
+
+    def sample(self) -> np.ndarray:
+        raise TypeError("parameter noise perturbs the actor's weights; it has no per-action sample")
+
+    def adapt(self, distance: float) -> None:
+        """Move ``param_stddev`` so that the action-space distance approaches ``stddev``."""
+        self.last_distance = float(distance)
+        if distance > self.stddev:
+            self.param_stddev /= self.adoption
+        else:
+            self.param_stddev *= self.adoption
+
+    def perturb(self, weights: list[np.ndarray]) -> list[np.ndarray]:
+        """``weights`` plus fresh ``N(0, param_stddev)`` noise, array by array."""
+        return [w + self.rng.normal(0.0, self.param_stddev, size=w.shape).astype(w.dtype) for w in weights]
+
+    def state(self) -> dict[str, Any]:
+        return {**super().state(), "param_stddev": self.param_stddev}
+
+    def load_state(self, state: dict[str, Any]) -> None:
+        super().load_state(state)
+        self.param_stddev = float(state["param_stddev"])
+
+
+NOISE_TYPES = {cls.kind: cls for cls in (GaussianNoise, OrnsteinUhlenbeckNoise, ParameterNoise)}

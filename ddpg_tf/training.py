@@ -82,7 +82,7 @@ def train(
             episode_reward += reward
             if terminated or truncated:
                 break
-        agent.end_episode()
+        agent.end_episode(batch_size)
         rewards_history.append(episode_reward)
         if verbose and episode % log_every == 0:
             print(f"Episode {episode}, Avg Reward: {np.mean(rewards_history[-log_every:]):.2f}", flush=True)
