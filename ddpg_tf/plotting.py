@@ -26,8 +26,9 @@ def plot_rewards(
 ) -> Figure:
     """Reward per episode (x: Episode, y: Total Reward), saved to ``path`` unless it is None.
 
-    Uses a bare ``Figure`` so that it works without a display; Jupyter shows the
-    returned figure inline.
+    Uses a bare ``Figure`` (not pyplot), so it works without a display and leaves no
+    figure open in scripts and loops. Jupyter shows the returned figure inline once
+    ``matplotlib.pyplot`` has been imported (that registers the inline formatter).
     """
     figure = Figure(figsize=(8, 4.5))
     axes = figure.subplots()
