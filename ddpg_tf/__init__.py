@@ -11,6 +11,7 @@ from ddpg_tf.networks import Actor, Critic
 from ddpg_tf.noise import GaussianNoise, OrnsteinUhlenbeckNoise, ParameterNoise
 from ddpg_tf.plotting import moving_average, plot_rewards
 from ddpg_tf.prioritized_replay import PrioritizedReplayBuffer, SumTree
+from ddpg_tf.recording import record_episode
 from ddpg_tf.replay_buffer import ReplayBuffer
 from ddpg_tf.training import test_agent, train
 
@@ -26,6 +27,7 @@ __all__ = [
     "SumTree",
     "moving_average",
     "plot_rewards",
+    "record_episode",
     "soft_update",
     "test_agent",
     "train",

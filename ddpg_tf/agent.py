@@ -331,6 +331,15 @@ class DDPGAgent:
         (folder / "config.json").write_text(json.dumps(config, indent=2))
         return folder
 
+    def export_actor(self, path: str | os.PathLike) -> Path:
+        """Write the actor as a TensorFlow SavedModel, for use outside Python training code.
+
+        Serve it with ``tf.saved_model.load(path).serve(states)`` (float32, shape
+        ``(batch, state_dim)``): it returns the noise-free actions, already inside the bounds.
+        """
+        self.actor.export(str(path), verbose=False)
+        return Path(path)
+
     @classmethod
     def load(cls, path: str | os.PathLike) -> DDPGAgent:
         """Rebuild an agent saved by ``save``; it acts and trains on exactly where it stopped."""
