@@ -7,6 +7,7 @@ import os
 os.environ.setdefault("TF_CPP_MIN_LOG_LEVEL", "2")
 
 from ddpg_tf.agent import DDPGAgent, soft_update
+from ddpg_tf.envs import DataCentreCoolingEnv, VehicleControlEnv
 from ddpg_tf.networks import Actor, Critic
 from ddpg_tf.noise import GaussianNoise, OrnsteinUhlenbeckNoise, ParameterNoise
 from ddpg_tf.plotting import moving_average, plot_rewards
@@ -19,12 +20,14 @@ __all__ = [
     "Actor",
     "Critic",
     "DDPGAgent",
+    "DataCentreCoolingEnv",
     "GaussianNoise",
     "OrnsteinUhlenbeckNoise",
     "ParameterNoise",
     "PrioritizedReplayBuffer",
     "ReplayBuffer",
     "SumTree",
+    "VehicleControlEnv",
     "moving_average",
     "plot_rewards",
     "record_episode",
