@@ -1,0 +1,229 @@
+# ---
+# jupyter:
+#   jupytext:
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#       format_version: '1.3'
+#       jupytext_version: 1.19.6
+#   kernelspec:
+#     display_name: Python 3 (ipykernel)
+#     language: python
+#     name: python3
+# ---
+
+# %% [markdown]
+# # 1. Continuous actions: why DDPG exists
+#
+# Q-learning and its tabular ancestors pick an action by looking at the value of
+# **every** action and taking the best one: `argmax_a Q(s, a)`. That works when
+# there are four arrows on a keyboard. It stops working when an action is a real
+# number: a motor torque, a steering angle, a joint that may move by 0.234 rad or
+# by 0.2341 rad. Between any two torques there are infinitely many others, so
+# there is no list of actions to look through.
+#
+# This notebook makes that concrete:
+#
+# 1. the spaces of `Pendulum-v1`, the environment the course trains on;
+# 2. what happens when you cut a continuous action into bins anyway: you lose
+#    precision, and the number of actions grows as `bins ** joints`;
+# 3. a measurement of what an argmax over such a grid costs as the number of
+#    joints grows, against the single forward pass that DDPG's actor needs.
+
+# %%
+import time
+
+import gymnasium as gym
+import matplotlib.pyplot as plt
+import numpy as np
+import tensorflow as tf
+
+from ddpg_tf import Actor, Critic
+from ddpg_tf.course import budget
+from ddpg_tf.networks import build_actor, build_critic
+
+# %% [markdown]
+# ## Pendulum-v1: three numbers in, one number out
+#
+# The pendulum starts hanging at a random angle; the agent applies a torque to
+# swing it up and keep it upright. The observation is `(cos θ, sin θ, θ̇)` and the
+# action is one torque, any real value between -2 and 2.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+env = gym.make("Pendulum-v1")
+state_dim = env.observation_space.shape[0]
+action_dim = env.action_space.shape[0]
+action_low, action_high = env.action_space.low[0], env.action_space.high[0]
+print(f"State dimension: {state_dim}")
+print(f"Action dimension: {action_dim}")
+print(f"Action range: [{action_low}, {action_high}]")
+
+# %% [markdown]
+# Both spaces are `Box` spaces: bounded boxes of real numbers. A discrete space
+# (`Discrete(n)`) would list its `n` actions; a `Box` lists only its bounds.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+print("observation space:", env.observation_space)
+print("action space:     ", env.action_space)
+print("a discrete space for comparison:", gym.spaces.Discrete(4))
+
+# %% [markdown]
+# ## Cutting the torque into bins costs precision
+#
+# Suppose the best action in some state is a torque of exactly 0.234. A
+# discretised agent can only choose among its bin centres. To see the effect
+# without any learning involved, take a made-up action value with its peak at
+# 0.234, `Q(a) = -(a - 0.234)²`, and ask a grid of `n` evenly spaced torques in
+# [-2, 2] for its best action.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+best = 0.234
+
+
+def toy_q(actions):
+    return -((actions - best) ** 2)
+
+
+print(f"{'bins':>6} {'spacing':>9} {'best grid action':>17} {'error':>8}")
+for bins in (5, 11, 21, 41, 101, 1001):
+    grid = np.linspace(-2.0, 2.0, bins)
+    chosen = grid[np.argmax(toy_q(grid))]
+    print(f"{bins:>6} {grid[1] - grid[0]:>9.4f} {chosen:>17.4f} {abs(chosen - best):>8.4f}")
+
+# %%
+fine = np.linspace(-2.0, 2.0, 801)
+fig, ax = plt.subplots(figsize=(7, 3.5), dpi=90)
+ax.plot(fine, toy_q(fine), color="0.6", label="Q(a) = -(a - 0.234)²")
+for bins, style in ((11, dict(marker="s", ms=5)), (5, dict(marker="o", ms=11, mfc="none", mew=2))):
+    grid = np.linspace(-2.0, 2.0, bins)
+    ax.plot(grid, toy_q(grid), ls="none", **style, label=f"{bins} bins: best = {grid[np.argmax(toy_q(grid))]:.2f}")
+ax.axvline(best, color="k", lw=0.8, ls="--", label="true best action 0.234")
+ax.set(title="An argmax over bins only sees the bin centres", xlabel="Action (torque)", ylabel="Q-value")
+ax.legend(fontsize=8)
+plt.show()
+
+# %% [markdown]
+# With 11 bins the nearest torque is 0.4, off by 0.166; even 101 bins leave an
+# error of 0.006. Finer bins fix the precision, but every extra bin is one more
+# action to evaluate in every state, and in Q-learning one more output to learn.
+
+# %% [markdown]
+# ## ... and the number of actions grows exponentially with joints
+#
+# A robot arm has one torque per joint. With `b` bins per joint and `j` joints the
+# discretised agent must choose among `b ** j` joint actions, all of them, in every
+# state, at every step. (The arm in the tutorial's application section, a Kuka
+# iiwa, has 7 joints.)
+
+# %%
+# NBVAL_CHECK_OUTPUT
+bin_choices = (5, 11, 21, 41)
+print(f"{'joints':>6} " + " ".join(f"{f'{b} bins':>14}" for b in bin_choices))
+for joints in range(1, 8):
+    print(f"{joints:>6} " + " ".join(f"{b**joints:>14,}" for b in bin_choices))
+
+# %% [markdown]
+# Eleven bins per joint, a coarse grid already (steps of 0.4 on Pendulum's range),
+# give 19 million actions for a 7-joint arm. A tabular method would need a table
+# row of that length for every (discretised) state; a DQN-style network would need
+# that many outputs.
+
+# %% [markdown]
+# ## Measured: an argmax over a grid of actions
+#
+# Even with a critic network `Q(s, a)` that takes the action as an input (as DDPG's
+# critic does), picking the best action by search means scoring every grid point.
+# Below, the course's `Critic` (the tutorial's 400-300 network) scores every action
+# of a grid with 7 bins per joint for one state, for 1 to `max_joints` joints, and
+# we record the time of that argmax and the memory of the grid of actions plus the
+# activations of the critic's two hidden layers (400 + 300 floats per action). For
+# comparison, the actor answers the same question, "which action?", with a single
+# forward pass whatever the number of joints.
+#
+# These are timings on a shared 2-core CPU machine; read them as orders of
+# magnitude.
+
+# %%
+bins = 7
+max_joints = budget(6, 3)
+state_dim_arm = 3  # any fixed-size state; its size does not change the picture
+
+
+def time_call(fn, repeats):
+    fn()  # warm-up (graph tracing)
+    start = time.perf_counter()
+    for _ in range(repeats):
+        fn()
+    return (time.perf_counter() - start) / repeats
+
+
+rows = []
+state = tf.zeros((1, state_dim_arm))
+for joints in range(1, max_joints + 1):
+    axis = np.linspace(-1.0, 1.0, bins, dtype=np.float32)
+    grid = np.stack(np.meshgrid(*[axis] * joints, indexing="ij"), axis=-1).reshape(-1, joints)
+    critic = build_critic(Critic(), state_dim_arm, joints)
+    actor = build_actor(Actor(joints, 1.0), state_dim_arm)
+    score = tf.function(lambda g, critic=critic: tf.argmax(critic(tf.repeat(state, tf.shape(g)[0], axis=0), g)[:, 0]))
+    act = tf.function(lambda actor=actor: actor(state))
+    grid_tensor = tf.constant(grid)
+    repeats = 3 if len(grid) > 10_000 else 20
+    argmax_s = time_call(lambda: score(grid_tensor), repeats)
+    actor_s = time_call(act, 50)
+    memory_mb = (grid.nbytes + len(grid) * (400 + 300) * 4) / 1e6  # float32 activations
+    rows.append((joints, len(grid), argmax_s, memory_mb, actor_s))
+    print(f"{joints} joints: {len(grid):>7,} actions  argmax {argmax_s * 1e3:9.2f} ms  "
+          f"memory {memory_mb:8.2f} MB  actor {actor_s * 1e3:.2f} ms")  # fmt: skip
+
+# %%
+joints_axis = [r[0] for r in rows]
+fig, (ax_time, ax_mem) = plt.subplots(1, 2, figsize=(10, 3.8), dpi=90)
+ax_time.semilogy(joints_axis, [r[2] * 1e3 for r in rows], "o-", label=f"argmax over {bins}^joints grid")
+ax_time.semilogy(joints_axis, [r[4] * 1e3 for r in rows], "s-", label="actor: one forward pass")
+ax_time.set(title="Choosing one action", xlabel="Joints (action dimensions)", ylabel="Time per state (ms, log)")
+ax_time.legend()
+ax_mem.semilogy(joints_axis, [r[3] for r in rows], "o-", color="C3", label="grid + hidden activations")
+ax_mem.set(title="Memory of the argmax", xlabel="Joints (action dimensions)", ylabel="MB (log)")
+ax_mem.legend()
+fig.tight_layout()
+plt.show()
+
+# %% [markdown]
+# Where the grid is large enough for the arithmetic to dominate the fixed cost of a
+# call, each extra joint multiplies the time and the memory by about the number of
+# bins. Continuing the measured growth of the last step by one more joint:
+
+# %%
+growth_time, growth_mem = rows[-1][2] / rows[-2][2], rows[-1][3] / rows[-2][3]
+print(f"last measured step ({rows[-2][0]} -> {rows[-1][0]} joints): time x{growth_time:.1f}, memory x{growth_mem:.1f}")
+print(f"extrapolated to {rows[-1][0] + 1} joints ({bins ** (rows[-1][0] + 1):,} actions): "
+      f"~{rows[-1][2] * growth_time * 1e3:.0f} ms and ~{rows[-1][3] * growth_mem / 1e3:.1f} GB per state")  # fmt: skip
+
+# %% [markdown]
+# In this run (full mode, on a shared 2-core CPU machine while other jobs were
+# running, so the times are noisy and on the slow side) the argmax took 0.6 to
+# 1.4 ms for one to three joints, where the fixed cost of calling the network
+# dominates, and then grew by a factor of about 5 to 12 per joint: 7.6 ms with 4
+# joints, 90 ms with 5 and 490 ms with 6 joints (117,649 actions, about 330 MB of
+# grid and activations for a single state). The actor's one forward pass stayed
+# between 0.4 and 1.1 ms. One more joint would cost seconds and gigabytes per state,
+# and Q-learning needs such a maximum at every step *and* for every sample of every
+# minibatch (the `max` over next actions in its Bellman target).
+
+# %% [markdown]
+# ## What DDPG does instead
+#
+# DDPG never searches over actions. It learns two networks:
+#
+# * an **actor** `μ(s)` that outputs the action directly, one real number per
+#   joint, squashed into the action bounds (notebook 2);
+# * a **critic** `Q(s, a)` that scores a state-action pair; the actor is trained
+#   to move its output in the direction in which the critic's score rises, that is
+#   along `∂Q/∂a`, instead of looking for the maximum by enumeration (notebook 4).
+#
+# The price is that the actor is only as good as the critic's gradient, which is
+# why DDPG adds a replay buffer (notebook 3) and slowly moving target networks
+# (notebook 4) to keep that learning stable.
