@@ -25,7 +25,6 @@
 # %%
 import base64
 import os
-import time
 
 os.environ.setdefault("SDL_VIDEODRIVER", "dummy")  # pygame renders off-screen, no display needed
 
@@ -36,8 +35,8 @@ import numpy as np
 from IPython.display import HTML, display
 from PIL import Image
 
-from ddpg_tf import DDPGAgent, test_agent, train
-from ddpg_tf.course import budget, is_quick, run_dir
+from ddpg_tf import test_agent
+from ddpg_tf.course import budget, is_quick, load_or_train_pendulum_agent, run_dir
 
 OUT = run_dir()
 AGENT_PATH = OUT / "pendulum_agent"
@@ -52,16 +51,7 @@ print("quick mode:", is_quick(), "| agent folder:", AGENT_PATH)
 
 # %%
 env = gym.make("Pendulum-v1")
-if (AGENT_PATH / "config.json").is_file():
-    agent = DDPGAgent.load(AGENT_PATH)
-    print("loaded the agent trained in notebook 05 from", AGENT_PATH)
-else:
-    print("no saved agent found: training one here (seed 0)")
-    agent = DDPGAgent.from_env(env, seed=0)
-    start = time.perf_counter()
-    train(agent, env, num_episodes=budget(200, 3), max_steps=200, batch_size=64, seed=0)
-    print(f"trained in {time.perf_counter() - start:.0f} s")
-    agent.save(AGENT_PATH)
+agent = load_or_train_pendulum_agent(AGENT_PATH)
 print("transitions in its replay buffer:", agent.buffer.size())
 
 # %% [markdown]

@@ -30,30 +30,20 @@
 # training run of notebook 05 started from. The "after" agent is the one notebook 05 saved.
 
 # %%
-import time
 
 import gymnasium as gym
 import matplotlib.pyplot as plt
 import numpy as np
 import tensorflow as tf
 
-from ddpg_tf import DDPGAgent, train
-from ddpg_tf.course import budget, is_quick, run_dir
+from ddpg_tf import DDPGAgent
+from ddpg_tf.course import is_quick, load_or_train_pendulum_agent, run_dir
 
 AGENT_PATH = run_dir() / "pendulum_agent"
 env = gym.make("Pendulum-v1")
 
 untrained = DDPGAgent.from_env(env, seed=0)
-if (AGENT_PATH / "config.json").is_file():
-    trained = DDPGAgent.load(AGENT_PATH)
-    print("loaded the agent trained in notebook 05 from", AGENT_PATH)
-else:
-    print("no saved agent found: training one here (seed 0)")
-    trained = DDPGAgent.from_env(env, seed=0)
-    start = time.perf_counter()
-    train(trained, env, num_episodes=budget(200, 3), max_steps=200, batch_size=64, seed=0)
-    print(f"trained in {time.perf_counter() - start:.0f} s")
-    trained.save(AGENT_PATH)
+trained = load_or_train_pendulum_agent(AGENT_PATH)
 print("quick mode:", is_quick())
 
 # %% [markdown]
