@@ -102,7 +102,7 @@ class PrioritizedReplayBuffer(ReplayBuffer):
         Each batch is stratified: ``[0, total)`` is cut into ``b`` equal segments and
         one value is drawn uniformly in each, which lowers the variance of the batch.
         """
-        self._indices(batch_size, (1,))  # the same checks as uniform sampling
+        self._check_batch_size(batch_size)
         total = self.tree.total
         segments = total / batch_size
         offsets = self.rng.random((int(num_batches), int(batch_size)))

@@ -89,13 +89,16 @@ class ReplayBuffer:
         return tuple(packed[..., self.columns[name]] for name in FIELDS)  # type: ignore[return-value]
 
     def _indices(self, batch_size: int, shape: tuple[int, ...]) -> np.ndarray:
+        self._check_batch_size(batch_size)
+        return self.rng.integers(0, self._size, size=shape)
+
+    def _check_batch_size(self, batch_size: int) -> None:
         if int(batch_size) < 1:
             raise ValueError(f"batch_size must be a positive integer, got {batch_size}")
         if batch_size > self._size:
             raise ValueError(
                 f"cannot sample a batch of {batch_size}: the buffer holds only {self._size} transitions"
             )
-        return self.rng.integers(0, self._size, size=shape)
 
     def size(self) -> int:
         """Number of transitions held (the tutorial's method)."""
