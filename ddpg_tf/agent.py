@@ -138,7 +138,7 @@ class DDPGAgent:
             elif name == "learn":
                 function, specs = self._learn_steps_graph, batch_spec
             else:  # "learn_weighted": prioritized replay's importance weights in, TD errors out
-                function = self._learn_steps_graph
+                function = self._learn_weighted_steps_graph
                 specs = [*batch_spec, tf.TensorSpec([None, None, 1], tf.float32)]
             compiled = tf.function(function, jit_compile=self._jit_compile)
             self._compiled[name] = compiled.get_concrete_function(*specs)
@@ -239,24 +239,33 @@ class DDPGAgent:
         soft_update(self.target_critic, self.critic, tau)
         return critic_loss, actor_loss, targets - q_values
 
-    def _learn_steps_graph(self, batches, rates, weights=None):
+    def _learn_steps_graph(self, batches, rates):
+        gamma, tau = rates[0], rates[1]
+        num_steps = tf.shape(batches)[0]
+        critic_total = tf.constant(0.0)
+        actor_total = tf.constant(0.0)
+        for i in tf.range(num_steps):
+            critic_loss, actor_loss, _ = self._train_step(*self.buffer.split(batches[i]), gamma, tau)
+            critic_total += critic_loss
+            actor_total += actor_loss
+        steps = tf.cast(num_steps, tf.float32)
+        return critic_total / steps, actor_total / steps
+
+    def _learn_weighted_steps_graph(self, batches, rates, weights):
+        # A twin of the loop above rather than one loop with options: TD-error
+        # bookkeeping or an early return in the shared loop doubled the cost of a
+        # one-step uniform call under XLA (measured: about 6 ms instead of 3).
         gamma, tau = rates[0], rates[1]
         num_steps = tf.shape(batches)[0]
         critic_total = tf.constant(0.0)
         actor_total = tf.constant(0.0)
         td_errors = tf.TensorArray(tf.float32, size=num_steps)
         for i in tf.range(num_steps):
-            step_weights = None if weights is None else weights[i]
-            critic_loss, actor_loss, td = self._train_step(
-                *self.buffer.split(batches[i]), gamma, tau, step_weights
-            )
+            critic_loss, actor_loss, td = self._train_step(*self.buffer.split(batches[i]), gamma, tau, weights[i])
             critic_total += critic_loss
             actor_total += actor_loss
-            if weights is not None:
-                td_errors = td_errors.write(i, td[:, 0])
+            td_errors = td_errors.write(i, td[:, 0])
         steps = tf.cast(num_steps, tf.float32)
-        if weights is None:
-            return critic_total / steps, actor_total / steps
         return critic_total / steps, actor_total / steps, td_errors.stack()
 
     def update_target_networks(self) -> None:
