@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import json
 import os
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -171,14 +171,28 @@ class DDPGAgent:
         With ``noise_type="parameter"`` the noisy action comes from the perturbed actor instead.
         """
         state = as_vector(state, self.state_dim, "state")
-        if add_noise and self.perturbed_actor is not None:
-            return self._clip(self._concrete("perturbed_policy")(tf.constant(state[None])).numpy()[0])
-        action = self._concrete("policy")(tf.constant(state[None])).numpy()[0]
-        if add_noise:
-            action = action + self.noise.sample()
-        return self._clip(action)
+        perturbed = add_noise and self.perturbed_actor is not None
+        policy = self._concrete("perturbed_policy" if perturbed else "policy")
+        return self._finish_action(policy(tf.constant(state[None])).numpy()[0], add_noise)
 
-    def _clip(self, action: np.ndarray) -> np.ndarray:
+    def policy_snapshot(self, add_noise: bool = True) -> Callable[[Any], np.ndarray]:
+        """``get_action`` as a numpy function of the state, frozen at the current weights.
+
+        Faster than ``get_action`` (no TensorFlow call), and exactly as right until
+        the actor's weights change: take a new snapshot after every update.
+        """
+        perturbed = add_noise and self.perturbed_actor is not None
+        forward = (self.perturbed_actor if perturbed else self.actor).numpy_forward()
+
+        def act(state: Any) -> np.ndarray:
+            return self._finish_action(forward(as_vector(state, self.state_dim, "state")), add_noise)
+
+        return act
+
+    def _finish_action(self, action: np.ndarray, add_noise: bool) -> np.ndarray:
+        """Add action noise (not with parameter noise: the perturbed actor explored already) and clip."""
+        if add_noise and self.perturbed_actor is None:
+            action = action + self.noise.sample()
         return np.clip(action, self.action_low, self.action_high).astype(np.float32)
 
     # --- learning ---

@@ -6,7 +6,7 @@ copying weights into the target networks, which is the step the tutorial missed.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import keras
@@ -62,6 +62,43 @@ class Actor(keras.Model):
         for layer in self.hidden:
             x = layer(x)
         return self._offset + self._scale * self.output_layer(x)
+
+    def numpy_forward(self) -> Callable[[np.ndarray], np.ndarray]:
+        """This actor's forward pass in plain numpy, frozen at the current weights.
+
+        A compiled TensorFlow call costs about 0.2 ms here, the same tiny forward pass
+        in numpy about 10 microseconds. Between two updates the weights do not move,
+        so ``train`` acts through such a snapshot when it updates every N > 1 steps.
+        """
+        steps: list[tuple[str, list[np.ndarray], float]] = []
+        for layer in self.hidden:
+            if isinstance(layer, keras.layers.Dense):
+                kind = "dense_relu" if layer.activation is keras.activations.relu else "dense"
+                steps.append((kind, layer.get_weights(), 0.0))
+            elif isinstance(layer, keras.layers.LayerNormalization):
+                steps.append(("norm", layer.get_weights(), float(layer.epsilon)))
+            else:
+                steps.append(("relu", [], 0.0))
+        kernel, bias = self.output_layer.get_weights()
+        scale, offset = self._scale.numpy(), self._offset.numpy()
+
+        def forward(states: np.ndarray) -> np.ndarray:
+            x = np.asarray(states, dtype=np.float32)
+            for kind, weights, epsilon in steps:
+                if kind == "norm":
+                    gamma, beta = weights
+                    mean = x.mean(axis=-1, keepdims=True)
+                    variance = x.var(axis=-1, keepdims=True)
+                    x = (x - mean) / np.sqrt(variance + epsilon) * gamma + beta
+                elif kind == "relu":
+                    x = np.maximum(x, 0.0)
+                else:
+                    x = x @ weights[0] + weights[1]
+                    if kind == "dense_relu":
+                        x = np.maximum(x, 0.0)
+            return offset + scale * np.tanh(x @ kernel + bias)
+
+        return forward
 
     def get_config(self) -> dict[str, Any]:
         config = super().get_config()

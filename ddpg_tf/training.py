@@ -63,6 +63,10 @@ def train(
         env.action_space.seed(seed)
     rewards_history: list[float] = []
     total_steps = 0
+    # With updates every N > 1 steps the actor is still between updates, so acting
+    # goes through a numpy snapshot of it (about 20x cheaper than a TensorFlow call),
+    # dropped whenever the weights may have changed.
+    snapshot = None
     for episode in range(num_episodes):
         state, _ = env.reset(seed=seed if episode == 0 else None)
         episode_reward = 0.0
@@ -70,19 +74,25 @@ def train(
         for _ in range(max_steps):
             if total_steps < warmup_steps:
                 action = np.asarray(env.action_space.sample(), dtype=np.float32)
-            else:
+            elif update_every == 1:
                 action = agent.get_action(state)
+            else:
+                snapshot = snapshot or agent.policy_snapshot()
+                action = snapshot(state)
             next_state, reward, terminated, truncated, _ = env.step(action)
             reward = as_finite_scalar(reward, "reward from env.step")
             agent.buffer.add(state, action, reward, next_state, terminated)
             total_steps += 1
             if total_steps % update_every == 0:
-                losses = agent.learn(update_every, batch_size) or losses
+                learned = agent.learn(update_every, batch_size)
+                if learned is not None:
+                    losses, snapshot = learned, None
             state = next_state
             episode_reward += reward
             if terminated or truncated:
                 break
         agent.end_episode(batch_size)
+        snapshot = None  # a new perturbed actor (parameter noise); the callback may change weights too
         rewards_history.append(episode_reward)
         if verbose and episode % log_every == 0:
             print(f"Episode {episode}, Avg Reward: {np.mean(rewards_history[-log_every:]):.2f}", flush=True)
