@@ -4,7 +4,7 @@ VENV ?= .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed-$(shell cksum requirements.txt | cut -d' ' -f1)
 
-.PHONY: install train test lab notebooks benchmark learning-results lint clean
+.PHONY: install train test lab notebooks solutions exercises benchmark learning-results lint clean
 
 $(STAMP): requirements.txt pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -26,6 +26,15 @@ test: install
 ## Re-execute every course notebook in full (real runs) and write the outputs into the .ipynb files.
 notebooks: install
 	DDPG_QUICK=0 $(PY) tools/execute_notebooks.py notebooks/[0-9]*.py
+
+## Re-execute every worked solution in full, then regenerate the exercises from them.
+solutions: install
+	DDPG_QUICK=0 $(PY) tools/execute_notebooks.py solutions/[0-9]*.py
+	$(PY) tools/make_exercises.py
+
+## Regenerate exercises/ from solutions/ (the exercises are never edited by hand).
+exercises: install
+	$(PY) tools/make_exercises.py
 
 lab: install
 	$(PY) -m pip install --quiet jupyterlab==4.6.6
