@@ -1,0 +1,283 @@
+# ---
+# jupyter:
+#   jupytext:
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#   kernelspec:
+#     display_name: Python 3 (ipykernel)
+#     language: python
+#     name: python3
+# ---
+
+# %% [markdown]
+# # Exercise 3 · Improvements: prioritized replay, parameter noise, layer normalisation
+#
+# The tutorial suggests three improvements to plain DDPG. `ddpg_tf` has all three as
+# options; in this exercise you write the core of each yourself, small enough to check,
+# then compare the package's versions with plain DDPG on the same budget.
+#
+# * **Prioritized experience replay** (Schaul et al. 2015, proportional variant): sample
+#   transition *i* with probability `p_i^alpha / sum_k p_k^alpha`, where `p_i` is its last
+#   TD error plus a small epsilon, and correct the bias with importance weights
+#   `w_i = (N P(i))^-beta / max_j w_j`, beta annealed to 1. A **sum tree** makes both
+#   sampling and priority updates O(log N).
+# * **Parameter-space noise** (Plappert et al. 2017): explore with a perturbed copy of the
+#   actor; adapt the perturbation's scale so that the perturbed actor's actions differ from
+#   the actor's by a chosen distance.
+# * **Layer normalisation** in the actor and the critic (`layer_norm=True`).
+#
+# **Your tasks**
+#
+# 1. `TinySumTree`: `update(index, value)`, `total()` and `find(value)` over a sum tree.
+# 2. `importance_weights(probabilities, buffer_size, beta)`.
+# 3. `adapt_param_stddev(param_stddev, distance, target, adoption)`.
+#
+# Check cells after each task say whether it is right. The comparison at the end uses the
+# package and runs whatever you have done.
+
+# %%
+import gymnasium as gym
+import matplotlib.pyplot as plt
+import numpy as np
+
+from ddpg_tf import DDPGAgent, moving_average, test_agent, train
+from ddpg_tf.course import budget
+from ddpg_tf.exercise import check
+
+# %% [markdown]
+# ## Task 1: a sum tree
+#
+# Store the tree in one array `nodes` of length `2 * leaves`, where `leaves` is the
+# capacity rounded up to a power of two: node 1 is the root, node `i` has children `2i` and
+# `2i + 1`, and leaf `k` is node `leaves + k`. Each internal node holds the sum of its
+# children, so the root holds the total.
+#
+# * `update(index, value)`: set leaf `index` and fix the sums on the way up to the root.
+# * `find(value)` for `0 <= value < total()`: walk down from the root; go left if `value`
+#   is below the left child's sum, else subtract that sum and go right. Return the leaf index.
+
+# %%
+class TinySumTree:
+    def __init__(self, capacity: int) -> None:
+        self.capacity = capacity
+        self.leaves = 1 << (capacity - 1).bit_length()
+        self.nodes = np.zeros(2 * self.leaves)
+
+    def total(self) -> float:
+        return float(self.nodes[1])
+
+    def update(self, index: int, value: float) -> None:
+        ### BEGIN SOLUTION
+        node = self.leaves + index
+        self.nodes[node] = value
+        node //= 2
+        while node >= 1:
+            self.nodes[node] = self.nodes[2 * node] + self.nodes[2 * node + 1]
+            node //= 2
+        ### END SOLUTION
+
+    def find(self, value: float) -> int:
+        ### BEGIN SOLUTION
+        node = 1
+        while node < self.leaves:
+            left = 2 * node
+            if value < self.nodes[left]:
+                node = left
+            else:
+                value -= self.nodes[left]
+                node = left + 1
+        return node - self.leaves
+        ### END SOLUTION
+
+
+# %%
+def check_sum_tree():
+    tree = TinySumTree(6)
+    priorities = np.array([1.0, 0.0, 2.0, 3.0, 0.5, 1.5])
+    for i, p in enumerate(priorities):
+        tree.update(i, p)
+    assert np.isclose(tree.total(), priorities.sum()), f"total() should be {priorities.sum()}, got {tree.total()}"
+    internal = np.arange(1, tree.leaves)
+    assert np.allclose(tree.nodes[internal], tree.nodes[2 * internal] + tree.nodes[2 * internal + 1]), (
+        "every internal node should hold the sum of its two children"
+    )
+    tree.update(3, 0.25)
+    assert np.isclose(tree.total(), 5.25), "after update(3, 0.25) the total should be 5.25"
+    cases = {0.0: 0, 0.99: 0, 1.0: 2, 2.99: 2, 3.1: 3, 3.3: 4, 3.8: 5, 5.2: 5}
+    found = {v: tree.find(v) for v in cases}
+    assert found == cases, f"find() should give {cases}, got {found}"
+    rng = np.random.default_rng(0)  # sampling by find(uniform * total) follows the priorities
+    draws = np.bincount([tree.find(v) for v in rng.random(20000) * tree.total()], minlength=6)
+    expected = np.array([1.0, 0.0, 2.0, 0.25, 0.5, 1.5]) / 5.25
+    assert np.allclose(draws / draws.sum(), expected, atol=0.015), f"sampling frequencies {draws / draws.sum()}"
+
+
+check("Task 1: TinySumTree", check_sum_tree)
+
+# %% [markdown]
+# ## Task 2: importance-sampling weights
+#
+# Transitions drawn with probability `P(i)` from `N` stored ones are over-represented
+# compared with uniform sampling (`1/N`). Weighting each squared TD error by
+# `w_i = (N P(i))^-beta` undoes that at `beta = 1`; dividing by the largest possible weight
+# (the one of the least likely transition, `min_probability`) keeps every weight at most 1.
+
+# %%
+def importance_weights(probabilities: np.ndarray, buffer_size: int, beta: float,
+                       min_probability: float) -> np.ndarray:
+    ### BEGIN SOLUTION
+    weights = (buffer_size * np.asarray(probabilities)) ** (-beta)
+    return weights / (buffer_size * min_probability) ** (-beta)
+    ### END SOLUTION
+
+
+# %%
+def check_importance_weights():
+    p = np.array([0.1, 0.2, 0.4])
+    w = importance_weights(p, buffer_size=5, beta=1.0, min_probability=0.1)
+    assert np.allclose(w, [1.0, 0.5, 0.25]), f"with beta=1 the weights should be [1, 0.5, 0.25], got {w}"
+    w0 = importance_weights(p, buffer_size=5, beta=0.0, min_probability=0.1)
+    assert np.allclose(w0, 1.0), "with beta=0 there is no correction: every weight is 1"
+    from ddpg_tf import PrioritizedReplayBuffer
+
+    buffer = PrioritizedReplayBuffer(8, state_dim=1, action_dim=1, seed=0, alpha=1.0, beta=0.7)
+    for i in range(8):
+        buffer.add([i], [0.0], 0.0, [i], False)
+    buffer.update_priorities(np.arange(8), np.arange(1.0, 9.0))
+    _, package_weights, indices = buffer.sample_prioritized(1, 8)
+    probabilities = buffer.tree[indices[0]] / buffer.tree.total
+    minimum = buffer.tree[np.arange(8)].min() / buffer.tree.total
+    mine = importance_weights(probabilities, 8, 0.7, minimum)
+    assert np.allclose(mine, package_weights[0, :, 0], rtol=1e-5), "your weights differ from the package's"
+
+
+check("Task 2: importance_weights", check_importance_weights)
+
+# %% [markdown]
+# ## Task 3: adapting the parameter noise
+#
+# A perturbation of the weights by `N(0, param_stddev)` has no meaning in action units, so
+# Plappert et al. measure its effect: the distance `d` between the actor's and the perturbed
+# actor's actions on replayed states. If `d` is above the target, shrink `param_stddev` by
+# dividing by `adoption` (1.01); otherwise grow it by multiplying.
+
+# %%
+def adapt_param_stddev(param_stddev: float, distance: float, target: float, adoption: float = 1.01) -> float:
+    ### BEGIN SOLUTION
+    return param_stddev / adoption if distance > target else param_stddev * adoption
+    ### END SOLUTION
+
+
+# %%
+def check_adapt():
+    assert np.isclose(adapt_param_stddev(0.1, 0.5, 0.2), 0.1 / 1.01), "too far from the actor: shrink"
+    assert np.isclose(adapt_param_stddev(0.1, 0.1, 0.2), 0.1 * 1.01), "too close to the actor: grow"
+    # Closing the loop on a real agent: the distance should settle near the target.
+    agent = DDPGAgent(3, 1, 2.0, hidden_units=(32, 32), noise_type="parameter", noise_stddev=0.3, seed=0)
+    rng = np.random.default_rng(0)
+    for _ in range(200):
+        agent.buffer.add(rng.normal(size=3), rng.uniform(-2, 2, 1), 0.0, rng.normal(size=3), False)
+    sigma = agent.noise.param_stddev
+    for _ in range(400):
+        sigma = adapt_param_stddev(sigma, agent.perturbation_distance(64), 0.3)
+        agent.noise.param_stddev = sigma
+        agent._perturb_actor()  # a fresh perturbation at the new scale, as at each episode's end
+    distance = np.mean([agent.perturbation_distance(64) for _ in range(5)])
+    assert 0.15 < distance < 0.6, f"after adapting, the distance should be near 0.3, it is {distance:.3f}"
+
+
+check("Task 3: adapt_param_stddev", check_adapt)
+
+# %% [markdown]
+# ## The comparison
+#
+# Each variant trains the tutorial's agent on Pendulum-v1 with the tutorial's settings and
+# only its own change, on the same seeds and the same budget, then runs five noise-free
+# test episodes. This cell uses the package's implementations, so it runs whether or not
+# the tasks above are done.
+
+# %%
+VARIANTS = {
+    "plain DDPG": {},
+    "prioritized replay": {"prioritized_replay": True},
+    "parameter noise": {"noise_type": "parameter"},
+    "layer norm": {"layer_norm": True},
+}
+SEEDS = budget([0, 1, 2], [0])
+EPISODES = budget(50, 2)
+MAX_STEPS = budget(200, 50)
+
+results = {}
+for name, options in VARIANTS.items():
+    for seed in SEEDS:
+        env = gym.make("Pendulum-v1")
+        agent = DDPGAgent.from_env(env, seed=seed, **options)
+        history = train(agent, env, num_episodes=EPISODES, max_steps=MAX_STEPS, seed=seed, verbose=False)
+        tests = test_agent(agent, env, episodes=5, max_steps=MAX_STEPS, seed=10_000 + seed, verbose=False)
+        results[name, seed] = {"history": history, "test": float(np.mean(tests))}
+        print(f"{name:>18}, seed {seed}: last-10 average {np.mean(history[-10:]):8.1f}, test mean {np.mean(tests):8.1f}")
+
+# %%
+fig, (left, right) = plt.subplots(1, 2, figsize=(13, 4.2))
+for name in VARIANTS:
+    curves = np.array([moving_average(results[name, s]["history"], 5) for s in SEEDS])
+    line, = left.plot(curves.mean(axis=0), label=name)
+    left.fill_between(np.arange(curves.shape[1]), curves.min(axis=0), curves.max(axis=0),
+                      color=line.get_color(), alpha=0.15)
+left.set_title(f"Learning curves: mean and min-max over {len(SEEDS)} seed(s)")
+left.set_xlabel("Episode")
+left.set_ylabel("Total Reward (5-episode average)")
+left.legend()
+left.grid(alpha=0.3)
+for i, name in enumerate(VARIANTS):
+    tests = [results[name, s]["test"] for s in SEEDS]
+    right.scatter([i] * len(tests), tests, color=f"C{i}", zorder=3)
+    right.bar(i, np.mean(tests), color=f"C{i}", alpha=0.4)
+right.set_xticks(range(len(VARIANTS)), list(VARIANTS), rotation=15)
+right.set_title("Noise-free test return after training (dots: seeds)")
+right.set_ylabel("Mean of 5 test episodes")
+right.grid(alpha=0.3, axis="y")
+fig.tight_layout()
+plt.show()
+
+# %%
+def first_episode_above(history, level=-400, window=5):
+    average = moving_average(history, window)
+    hits = np.nonzero(average > level)[0]
+    return int(hits[0]) if len(hits) else None
+
+
+print(f"{'variant':>18} | test mean per seed | first episode whose 5-episode average beats -400")
+for name in VARIANTS:
+    tests = [round(results[name, s]["test"], 1) for s in SEEDS]
+    firsts = [first_episode_above(results[name, s]["history"]) for s in SEEDS]
+    print(f"{name:>18} | {tests} | {firsts}")
+
+# %% [markdown] tags=["solution"]
+# ## What the run shows
+#
+# This run: Pendulum-v1, the tutorial's settings, 50 episodes per run, seeds 0, 1 and 2, one
+# change per variant, on a 2-core CPU machine (the whole comparison took about 9 minutes).
+# Three seeds and a short budget: read these as what happened here, not as a ranking of
+# the methods.
+#
+# * **Prioritized replay made no visible difference.** Its test means (-105, -122, -150)
+#   sit within a few points of plain DDPG's (-101, -124, -156) on each seed, and its curves
+#   cross the -400 line in the same episodes (21, 13, 15 against 22, 13, 15). Pendulum's
+#   reward is dense and every transition is informative; the paper's gains were on Atari,
+#   where a few rare transitions matter most.
+# * **Parameter noise learned more slowly here.** Two seeds passed -400 at episodes 40 and
+#   21 and the third not within 50 episodes; the test means (-200, -125, -255) are worse
+#   than plain DDPG's on two seeds. A perturbed actor explores consistently within an
+#   episode, which helps on sparse-reward tasks; on Pendulum the plain Gaussian noise was
+#   enough, and the adaptive scale starts from a guess (0.1) it has to adapt away from.
+# * **Layer normalisation did not learn at all within this budget** (test means -1283,
+#   -1287, -1552, no seed near -400). We did not tune anything for it. One plausible
+#   reason, not measured here: after normalisation every hidden feature has unit scale, so
+#   the critic's output layer alone must grow to Q values in the hundreds, and with Adam at
+#   lr 0.002 that takes many steps. Trying `layer_norm=True` with a larger budget, a higher
+#   critic learning rate, or scaled rewards would test it.
+#
+# The exercise to take away: an improvement from a paper is a hypothesis for your task, and
+# a comparison on several seeds at equal budget is how to check it.
