@@ -16,7 +16,8 @@ def _parser() -> argparse.ArgumentParser:
     train = commands.add_parser("train", help="train an agent, plot its rewards, save it, test it")
     train.add_argument("--env", default="Pendulum-v1", help="gymnasium environment id (default: Pendulum-v1)")
     train.add_argument("--episodes", type=int, default=200, help="training episodes (default: 200)")
-    train.add_argument("--max-steps", type=int, default=200, help="steps per episode at most (default: 200)")
+    train.add_argument("--max-steps", type=int, default=None,
+                       help="steps per episode at most (default: the environment's time limit, 200 for Pendulum)")
     train.add_argument("--batch-size", type=int, default=64, help="minibatch size (default: 64)")
     train.add_argument("--update-every", type=int, default=1,
                        help="do N gradient steps every N env steps in one call (default: 1, the tutorial's)")
@@ -32,10 +33,18 @@ def _parser() -> argparse.ArgumentParser:
     test.add_argument("agent", type=Path, help="folder written by DDPGAgent.save (e.g. runs/pendulum/agent)")
     test.add_argument("--env", default="Pendulum-v1", help="gymnasium environment id")
     test.add_argument("--episodes", type=int, default=5)
-    test.add_argument("--max-steps", type=int, default=200)
+    test.add_argument("--max-steps", type=int, default=None, help="default: the environment's time limit")
     test.add_argument("--seed", type=int, default=None)
     test.add_argument("--env-kwargs", type=json.loads, default={})
     return parser  # fmt: skip
+
+
+def _episode_limit(env, requested: int | None) -> int:  # noqa: ANN001 - any gymnasium env
+    """The requested limit, else the environment's own time limit (Pendulum: 200), else 1000."""
+    if requested is not None:
+        return requested
+    spec = getattr(env, "spec", None)
+    return spec.max_episode_steps if spec is not None and spec.max_episode_steps else 1000
 
 
 def _run_train(args: argparse.Namespace) -> None:
@@ -45,6 +54,7 @@ def _run_train(args: argparse.Namespace) -> None:
 
     args.out.mkdir(parents=True, exist_ok=True)
     env = gym.make(args.env, **args.env_kwargs)
+    args.max_steps = _episode_limit(env, args.max_steps)
     agent = DDPGAgent.from_env(env, noise_stddev=args.noise_stddev, seed=args.seed)
     print(f"Training DDPG on {args.env} for {args.episodes} episodes (seed {args.seed})", flush=True)
     start = time.perf_counter()
@@ -74,7 +84,8 @@ def _run_test(args: argparse.Namespace) -> None:
     from ddpg_tf import DDPGAgent, test_agent
 
     agent = DDPGAgent.load(args.agent)
-    test_agent(agent, gym.make(args.env, **args.env_kwargs), args.episodes, args.max_steps, seed=args.seed)
+    env = gym.make(args.env, **args.env_kwargs)
+    test_agent(agent, env, args.episodes, _episode_limit(env, args.max_steps), seed=args.seed)
 
 
 def main(argv: Sequence[str] | None = None) -> None:

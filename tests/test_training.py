@@ -87,3 +87,11 @@ def test_command_line_help():
     result = subprocess.run([sys.executable, "-m", "ddpg_tf", "train", "--help"], cwd=ROOT,
                             capture_output=True, text=True, timeout=120)  # fmt: skip
     assert result.returncode == 0 and "--episodes" in result.stdout and "--seed" in result.stdout
+
+
+def test_command_line_episode_limit_defaults_to_the_environments_time_limit():
+    from ddpg_tf.cli import _episode_limit
+
+    assert _episode_limit(gym.make("Pendulum-v1"), None) == 200  # the tutorial's max_steps
+    assert _episode_limit(gym.make("LunarLander-v3", continuous=True), None) == 1000
+    assert _episode_limit(gym.make("Pendulum-v1"), 50) == 50
