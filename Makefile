@@ -4,7 +4,7 @@ VENV ?= .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed-$(shell cksum requirements.txt | cut -d' ' -f1)
 
-.PHONY: install train test lab notebooks solutions exercises benchmark learning-results lint clean
+.PHONY: install train test lab tensorboard notebooks solutions exercises benchmark learning-results lint clean
 
 $(STAMP): requirements.txt pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -35,6 +35,10 @@ solutions: install
 ## Regenerate exercises/ from solutions/ (the exercises are never edited by hand).
 exercises: install
 	$(PY) tools/make_exercises.py
+
+## TensorBoard on the logs of `python -m ddpg_tf train --logdir runs/logs ...` (or train(logdir=...)).
+tensorboard: install
+	$(PY) -m tensorboard.main --logdir runs --bind_all
 
 lab: install
 	$(PY) -m pip install --quiet jupyterlab==4.6.6

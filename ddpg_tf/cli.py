@@ -25,6 +25,8 @@ def _parser() -> argparse.ArgumentParser:
     train.add_argument("--noise-stddev", type=float, default=0.2, help="exploration noise (default: 0.2)")
     train.add_argument("--seed", type=int, default=None, help="seed for the agent and the environment")
     train.add_argument("--test-episodes", type=int, default=5, help="noise-free episodes after training")
+    train.add_argument("--logdir", type=Path, default=None,
+                       help="write TensorBoard logs there (return, losses, mean Q, noise); view with make tensorboard")
     train.add_argument("--out", type=Path, default=Path("runs/pendulum"), help="output folder (default: runs/pendulum)")
     train.add_argument("--env-kwargs", type=json.loads, default={},
                        help='extra gymnasium.make arguments as JSON, e.g. \'{"continuous": true}\'')
@@ -59,7 +61,7 @@ def _run_train(args: argparse.Namespace) -> None:
     print(f"Training DDPG on {args.env} for {args.episodes} episodes (seed {args.seed})", flush=True)
     start = time.perf_counter()
     history = train(agent, env, args.episodes, args.max_steps, args.batch_size, seed=args.seed,
-                    update_every=args.update_every, warmup_steps=args.warmup_steps)  # fmt: skip
+                    update_every=args.update_every, warmup_steps=args.warmup_steps, logdir=args.logdir)  # fmt: skip
     train_seconds = time.perf_counter() - start
     plot_path = args.out / "ddpg_training.png"
     plot_rewards(history, plot_path, title=f"DDPG Training on {args.env}")

@@ -72,13 +72,17 @@ class ReplayBuffer:
         self._next = (self._next + 1) % self.capacity
         self._size = min(self._size + 1, self.capacity)
 
-    def sample(self, batch_size: int) -> Batch:
+    def sample(self, batch_size: int, rng: np.random.Generator | None = None) -> Batch:
         """Uniformly sampled ``(states, actions, rewards, next_states, dones)``.
 
         Indices are drawn with replacement, as Stable-Baselines3 does; rewards and
         dones come back shaped ``(batch_size, 1)`` to line up with the critic's output.
+        ``rng`` draws from another generator than the buffer's own (e.g. for
+        diagnostics that must not change which batches training sees).
         """
-        return self.split(self.sample_packed(1, batch_size)[0])
+        self._check_batch_size(batch_size)
+        indices = (self.rng if rng is None else rng).integers(0, self._size, size=int(batch_size))
+        return self.split(self._data[indices])
 
     def sample_packed(self, num_batches: int, batch_size: int) -> np.ndarray:
         """``num_batches`` batches of packed rows, shape ``(num_batches, batch_size, width)``."""

@@ -7,6 +7,7 @@ the state it stopped in, so the critic must still bootstrap from it.
 
 from __future__ import annotations
 
+import os
 from collections.abc import Callable
 from typing import Any
 
@@ -45,6 +46,7 @@ def train(
     log_every: int = 10,
     verbose: bool = True,
     on_episode_end: EpisodeCallback | None = None,
+    logdir: str | os.PathLike | None = None,
 ) -> list[float]:
     """Train ``agent`` on ``env`` and return the total reward of each episode.
 
@@ -54,13 +56,16 @@ def train(
     ``warmup_steps`` takes uniformly random actions for the first steps of the run.
     ``seed`` seeds the environment; the agent's own randomness is seeded by its
     ``seed`` argument. ``on_episode_end(episode, reward, info)`` is called after
-    each episode with the losses and step count in ``info``.
+    each episode with the losses and step count in ``info``. With ``logdir``, each
+    episode's return, last losses, mean Q on replayed states and noise scale are
+    written for TensorBoard (``tensorboard --logdir ...``; needs the tensorboard package).
     """
     if update_every < 1:
         raise ValueError(f"update_every must be a positive integer, got {update_every}")
     _check_agent_fits(agent, env)
     if seed is not None:
         env.action_space.seed(seed)
+    writer = EpisodeLogger(agent, logdir, batch_size) if logdir is not None else None
     rewards_history: list[float] = []
     total_steps = 0
     # With updates every N > 1 steps the actor is still between updates, so acting
@@ -96,12 +101,58 @@ def train(
         rewards_history.append(episode_reward)
         if verbose and episode % log_every == 0:
             print(f"Episode {episode}, Avg Reward: {np.mean(rewards_history[-log_every:]):.2f}", flush=True)
+        info = {"steps": total_steps, "critic_loss": None, "actor_loss": None}
+        if losses is not None:
+            info["critic_loss"], info["actor_loss"] = losses
+        if writer is not None:
+            writer.log(episode, episode_reward, info)
         if on_episode_end is not None:
-            info = {"steps": total_steps, "critic_loss": None, "actor_loss": None}
-            if losses is not None:
-                info["critic_loss"], info["actor_loss"] = losses
             on_episode_end(episode, episode_reward, info)
+    if writer is not None:
+        writer.close()
     return rewards_history
+
+
+class EpisodeLogger:
+    """Writes one point per episode to TensorBoard event files with ``tf.summary``."""
+
+    def __init__(self, agent: DDPGAgent, logdir: str | os.PathLike, batch_size: int = 64) -> None:
+        import tensorflow as tf
+
+        try:
+            import tensorboard  # noqa: F401 - tf.summary only writes when it is installed
+        except ImportError:
+            raise ValueError("logging to TensorBoard needs the tensorboard package: pip install tensorboard") from None
+        self.tf = tf
+        self.agent = agent
+        self.batch_size = batch_size
+        self.writer = tf.summary.create_file_writer(str(logdir))
+        self.rng = np.random.default_rng(0)  # its own: logging must not change the replay sampling
+
+    def mean_q(self) -> float | None:
+        """Q(s, actor(s)) averaged over replayed states: what the critic thinks the policy earns."""
+        if self.agent.buffer.size() < self.batch_size:
+            return None
+        states = self.agent.buffer.sample(self.batch_size, rng=self.rng)[0]
+        return float(self.tf.reduce_mean(self.agent.critic(states, self.agent.actor(states))))
+
+    def log(self, episode: int, episode_reward: float, info: dict[str, Any]) -> None:
+        values = {
+            "episode/return": episode_reward,
+            "train/critic_loss": info["critic_loss"],
+            "train/actor_loss": info["actor_loss"],
+            "train/mean_q": self.mean_q(),
+            "explore/noise_stddev": self.agent.noise_stddev,
+            "explore/env_steps": info["steps"],
+        }
+        with self.writer.as_default():
+            for name, value in values.items():
+                if value is not None:
+                    self.tf.summary.scalar(name, value, step=episode)
+        self.writer.flush()
+
+    def close(self) -> None:
+        self.writer.close()
 
 
 def test_agent(
