@@ -42,7 +42,7 @@ tensorboard: install
 
 lab: install
 	$(PY) -m pip install --quiet jupyterlab==4.6.6
-	$(PY) -m jupyter lab
+	$(PY) -m jupyter lab $(if $(filter 0,$(shell id -u)),--allow-root,)
 
 ## Speed and memory against the tutorial's eager original (about 4 minutes).
 benchmark: install
