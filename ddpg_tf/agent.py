@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import json
 import os
+import zipfile
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
@@ -366,33 +367,47 @@ class DDPGAgent:
     @classmethod
     def load(cls, path: str | os.PathLike) -> DDPGAgent:
         """Rebuild an agent saved by ``save``; it acts and trains on exactly where it stopped."""
-        folder = Path(path)
-        config_path = folder / "config.json"
-        if not config_path.is_file():
-            raise ValueError(f"{folder} is not a saved DDPGAgent: {config_path.name} is missing")
-        try:
-            config = json.loads(config_path.read_text())
-        except json.JSONDecodeError as error:
-            raise ValueError(f"{config_path} is damaged: {error}") from None
-        if config.get("format") != SAVE_FORMAT or config.get("version") != SAVE_VERSION:
-            raise ValueError(f"{config_path} is not a version-{SAVE_VERSION} {SAVE_FORMAT} file")
+        config = _read_config(Path(path))
         hyperparameters = dict(config["hyperparameters"])
         hyperparameters["seed"] = None  # the saved weights and RNG states replace seeding
         agent = cls(config["state_dim"], config["action_dim"], config["action_high"], config["action_low"],
                     **hyperparameters)  # fmt: skip
         agent.hyperparameters["seed"] = config["hyperparameters"].get("seed")
+        agent.restore(path)
+        return agent
+
+    def restore(self, path: str | os.PathLike) -> None:
+        """Load a saved agent's state into this one (same sizes and bounds), e.g. to resume training."""
+        folder = Path(path)
+        config = _read_config(folder)
+        saved = (config["state_dim"], config["action_dim"], config["action_low"], config["action_high"])
+        mine = (self.state_dim, self.action_dim, self.action_low.tolist(), self.action_high.tolist())
+        if saved != mine:
+            raise ValueError(f"the agent saved in {folder} has sizes and bounds {saved}, this one {mine}")
         try:
             with np.load(folder / "weights.npz") as arrays:
-                for name in agent._network_names():
-                    model = getattr(agent, name)
+                for name in self._network_names():
+                    model = getattr(self, name)
                     model.set_weights([arrays[f"{name}/{i}"] for i in range(len(model.weights))])
                 for name in OPTIMIZERS:
-                    for i, variable in enumerate(getattr(agent, name).variables):
+                    for i, variable in enumerate(getattr(self, name).variables):
                         variable.assign(arrays[f"{name}/{i}"])
             with np.load(folder / "buffer.npz") as buffer_state:
-                agent.buffer.load_state_dict(dict(buffer_state))
-        except (OSError, KeyError, ValueError) as error:
+                self.buffer.load_state_dict(dict(buffer_state))
+        except (OSError, KeyError, ValueError, zipfile.BadZipFile) as error:
             raise ValueError(f"saved agent in {folder} is incomplete or damaged: {error}") from None
-        agent.noise.load_state(config["noise"])
-        agent.buffer.rng.bit_generator.state = config["buffer_rng"]
-        return agent
+        self.noise.load_state(config["noise"])
+        self.buffer.rng.bit_generator.state = config["buffer_rng"]
+
+
+def _read_config(folder: Path) -> dict[str, Any]:
+    config_path = folder / "config.json"
+    if not config_path.is_file():
+        raise ValueError(f"{folder} is not a saved DDPGAgent: {config_path.name} is missing")
+    try:
+        config = json.loads(config_path.read_text())
+    except json.JSONDecodeError as error:
+        raise ValueError(f"{config_path} is damaged: {error}") from None
+    if config.get("format") != SAVE_FORMAT or config.get("version") != SAVE_VERSION:
+        raise ValueError(f"{config_path} is not a version-{SAVE_VERSION} {SAVE_FORMAT} file")
+    return config

@@ -25,6 +25,9 @@ def _parser() -> argparse.ArgumentParser:
     train.add_argument("--noise-stddev", type=float, default=0.2, help="exploration noise (default: 0.2)")
     train.add_argument("--seed", type=int, default=None, help="seed for the agent and the environment")
     train.add_argument("--test-episodes", type=int, default=5, help="noise-free episodes after training")
+    train.add_argument("--checkpoint-every", type=int, default=0,
+                       help="checkpoint to OUT/checkpoint every N episodes (and on Ctrl-C); 0: off (default)")
+    train.add_argument("--resume", action="store_true", help="continue from OUT/checkpoint")
     train.add_argument("--logdir", type=Path, default=None,
                        help="write TensorBoard logs there (return, losses, mean Q, noise); view with make tensorboard")
     train.add_argument("--out", type=Path, default=Path("runs/pendulum"), help="output folder (default: runs/pendulum)")
@@ -49,6 +52,13 @@ def _episode_limit(env, requested: int | None) -> int:  # noqa: ANN001 - any gym
     return spec.max_episode_steps if spec is not None and spec.max_episode_steps else 1000
 
 
+def _checkpointing(args: argparse.Namespace) -> dict:
+    if not (args.checkpoint_every or args.resume):
+        return {}
+    return {"checkpoint_dir": args.out / "checkpoint", "checkpoint_every": args.checkpoint_every or 10,
+            "resume": args.resume}  # fmt: skip
+
+
 def _run_train(args: argparse.Namespace) -> None:
     import gymnasium as gym
 
@@ -61,7 +71,8 @@ def _run_train(args: argparse.Namespace) -> None:
     print(f"Training DDPG on {args.env} for {args.episodes} episodes (seed {args.seed})", flush=True)
     start = time.perf_counter()
     history = train(agent, env, args.episodes, args.max_steps, args.batch_size, seed=args.seed,
-                    update_every=args.update_every, warmup_steps=args.warmup_steps, logdir=args.logdir)  # fmt: skip
+                    update_every=args.update_every, warmup_steps=args.warmup_steps, logdir=args.logdir,
+                    **_checkpointing(args))  # fmt: skip
     train_seconds = time.perf_counter() - start
     plot_path = args.out / "ddpg_training.png"
     plot_rewards(history, plot_path, title=f"DDPG Training on {args.env}")

@@ -14,6 +14,7 @@ from typing import Any
 import numpy as np
 
 from ddpg_tf.agent import DDPGAgent
+from ddpg_tf.checkpoints import load_checkpoint, save_checkpoint
 from ddpg_tf.checks import as_finite_scalar, check_env_spaces
 
 EpisodeCallback = Callable[[int, float, dict[str, Any]], None]
@@ -47,6 +48,9 @@ def train(
     verbose: bool = True,
     on_episode_end: EpisodeCallback | None = None,
     logdir: str | os.PathLike | None = None,
+    checkpoint_dir: str | os.PathLike | None = None,
+    checkpoint_every: int = 10,
+    resume: bool = False,
 ) -> list[float]:
     """Train ``agent`` on ``env`` and return the total reward of each episode.
 
@@ -59,57 +63,81 @@ def train(
     each episode with the losses and step count in ``info``. With ``logdir``, each
     episode's return, last losses, mean Q on replayed states and noise scale are
     written for TensorBoard (``tensorboard --logdir ...``; needs the tensorboard package).
+    With ``checkpoint_dir``, the agent and the finished episodes are checkpointed every
+    ``checkpoint_every`` episodes, after the last one, and on Ctrl-C; ``resume=True``
+    continues from that checkpoint, and the returned history includes the earlier episodes.
     """
-    if update_every < 1:
-        raise ValueError(f"update_every must be a positive integer, got {update_every}")
+    if update_every < 1 or checkpoint_every < 1:
+        raise ValueError(f"update_every and checkpoint_every must be >= 1, got {update_every}, {checkpoint_every}")
+    if resume and checkpoint_dir is None:
+        raise ValueError("resume=True needs the checkpoint_dir to resume from")
     _check_agent_fits(agent, env)
     if seed is not None:
         env.action_space.seed(seed)
-    writer = EpisodeLogger(agent, logdir, batch_size) if logdir is not None else None
     rewards_history: list[float] = []
     total_steps = 0
+    progress = load_checkpoint(agent, checkpoint_dir) if resume else None
+    if progress is not None:
+        rewards_history, total_steps = list(progress["rewards"]), int(progress["total_steps"])
+        if verbose:
+            print(f"Resuming from {checkpoint_dir}: {len(rewards_history)} episodes done", flush=True)
+    writer = EpisodeLogger(agent, logdir, batch_size) if logdir is not None else None
+
+    def checkpoint() -> None:
+        save_checkpoint(agent, checkpoint_dir, {"rewards": rewards_history, "total_steps": total_steps})
+
     # With updates every N > 1 steps the actor is still between updates, so acting
     # goes through a numpy snapshot of it (about 20x cheaper than a TensorFlow call),
     # dropped whenever the weights may have changed.
     snapshot = None
-    for episode in range(num_episodes):
-        state, _ = env.reset(seed=seed if episode == 0 else None)
-        episode_reward = 0.0
-        losses: tuple[float, float] | None = None
-        for _ in range(max_steps):
-            if total_steps < warmup_steps:
-                action = np.asarray(env.action_space.sample(), dtype=np.float32)
-            elif update_every == 1:
-                action = agent.get_action(state)
-            else:
-                snapshot = snapshot or agent.policy_snapshot()
-                action = snapshot(state)
-            next_state, reward, terminated, truncated, _ = env.step(action)
-            reward = as_finite_scalar(reward, "reward from env.step")
-            agent.buffer.add(state, action, reward, next_state, terminated)
-            total_steps += 1
-            if total_steps % update_every == 0:
-                learned = agent.learn(update_every, batch_size)
-                if learned is not None:
-                    losses, snapshot = learned, None
-            state = next_state
-            episode_reward += reward
-            if terminated or truncated:
-                break
-        agent.end_episode(batch_size)
-        snapshot = None  # a new perturbed actor (parameter noise); the callback may change weights too
-        rewards_history.append(episode_reward)
-        if verbose and episode % log_every == 0:
-            print(f"Episode {episode}, Avg Reward: {np.mean(rewards_history[-log_every:]):.2f}", flush=True)
-        info = {"steps": total_steps, "critic_loss": None, "actor_loss": None}
-        if losses is not None:
-            info["critic_loss"], info["actor_loss"] = losses
+    try:
+        for episode in range(len(rewards_history), num_episodes):
+            state, _ = env.reset(seed=seed if episode == 0 else None)
+            episode_reward = 0.0
+            losses: tuple[float, float] | None = None
+            for _ in range(max_steps):
+                if total_steps < warmup_steps:
+                    action = np.asarray(env.action_space.sample(), dtype=np.float32)
+                elif update_every == 1:
+                    action = agent.get_action(state)
+                else:
+                    snapshot = snapshot or agent.policy_snapshot()
+                    action = snapshot(state)
+                next_state, reward, terminated, truncated, _ = env.step(action)
+                reward = as_finite_scalar(reward, "reward from env.step")
+                agent.buffer.add(state, action, reward, next_state, terminated)
+                total_steps += 1
+                if total_steps % update_every == 0:
+                    learned = agent.learn(update_every, batch_size)
+                    if learned is not None:
+                        losses, snapshot = learned, None
+                state = next_state
+                episode_reward += reward
+                if terminated or truncated:
+                    break
+            agent.end_episode(batch_size)
+            snapshot = None  # a new perturbed actor (parameter noise); the callback may change weights too
+            rewards_history.append(episode_reward)
+            if verbose and episode % log_every == 0:
+                print(f"Episode {episode}, Avg Reward: {np.mean(rewards_history[-log_every:]):.2f}", flush=True)
+            info = {"steps": total_steps, "critic_loss": None, "actor_loss": None}
+            if losses is not None:
+                info["critic_loss"], info["actor_loss"] = losses
+            if writer is not None:
+                writer.log(episode, episode_reward, info)
+            if on_episode_end is not None:
+                on_episode_end(episode, episode_reward, info)
+            if checkpoint_dir is not None and ((episode + 1) % checkpoint_every == 0 or episode + 1 == num_episodes):
+                checkpoint()
+    except KeyboardInterrupt:
+        if checkpoint_dir is not None:
+            checkpoint()  # the finished episodes are kept; the one in progress is dropped
+            if verbose:
+                print(f"Interrupted: {len(rewards_history)} finished episodes saved in {checkpoint_dir}", flush=True)
+        raise
+    finally:
         if writer is not None:
-            writer.log(episode, episode_reward, info)
-        if on_episode_end is not None:
-            on_episode_end(episode, episode_reward, info)
-    if writer is not None:
-        writer.close()
+            writer.close()
     return rewards_history
 
 
