@@ -80,9 +80,7 @@ class ReplayBuffer:
         ``rng`` draws from another generator than the buffer's own (e.g. for
         diagnostics that must not change which batches training sees).
         """
-        self._check_batch_size(batch_size)
-        indices = (self.rng if rng is None else rng).integers(0, self._size, size=int(batch_size))
-        return self.split(self._data[indices])
+        return self.split(self._data[self._indices(batch_size, (int(batch_size),), rng)])
 
     def sample_packed(self, num_batches: int, batch_size: int) -> np.ndarray:
         """``num_batches`` batches of packed rows, shape ``(num_batches, batch_size, width)``."""
@@ -92,9 +90,9 @@ class ReplayBuffer:
         """Cut packed rows (numpy or TF, any leading axes) into the five named fields."""
         return tuple(packed[..., self.columns[name]] for name in FIELDS)  # type: ignore[return-value]
 
-    def _indices(self, batch_size: int, shape: tuple[int, ...]) -> np.ndarray:
+    def _indices(self, batch_size: int, shape: tuple[int, ...], rng: np.random.Generator | None = None) -> np.ndarray:
         self._check_batch_size(batch_size)
-        return self.rng.integers(0, self._size, size=shape)
+        return (self.rng if rng is None else rng).integers(0, self._size, size=shape)
 
     def _check_batch_size(self, batch_size: int) -> None:
         if int(batch_size) < 1:
