@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ddpg_tf.replay_buffer import Batch, ReplayBuffer
+from ddpg_tf.replay_buffer import ReplayBuffer
 
 
 class SumTree:
@@ -116,11 +116,6 @@ class PrioritizedReplayBuffer(ReplayBuffer):
         weights = (self._size * probabilities) ** (-beta) / (self._size * min_probability) ** (-beta)
         self.samples_drawn += int(num_batches)
         return self._data[indices], weights[..., None].astype(np.float32), indices
-
-    def sample_with_weights(self, batch_size: int) -> tuple[Batch, np.ndarray, np.ndarray]:
-        """One batch as the five fields, with its weights ``(b, 1)`` and indices ``(b,)``."""
-        packed, weights, indices = self.sample_prioritized(1, batch_size)
-        return self.split(packed[0]), weights[0], indices[0]
 
     def update_priorities(self, indices: np.ndarray, td_errors: np.ndarray) -> None:
         """Priorities from the latest TD errors: ``(|delta| + epsilon) ** alpha``."""
