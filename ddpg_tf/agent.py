@@ -373,13 +373,14 @@ class DDPGAgent:
         agent = cls(config["state_dim"], config["action_dim"], config["action_high"], config["action_low"],
                     **hyperparameters)  # fmt: skip
         agent.hyperparameters["seed"] = config["hyperparameters"].get("seed")
-        agent.restore(path)
+        agent._restore(Path(path), config)
         return agent
 
     def restore(self, path: str | os.PathLike) -> None:
         """Load a saved agent's state into this one (same sizes and bounds), e.g. to resume training."""
-        folder = Path(path)
-        config = _read_config(folder)
+        self._restore(Path(path), _read_config(Path(path)))
+
+    def _restore(self, folder: Path, config: dict[str, Any]) -> None:
         saved = (config["state_dim"], config["action_dim"], config["action_low"], config["action_high"])
         mine = (self.state_dim, self.action_dim, self.action_low.tolist(), self.action_high.tolist())
         if saved != mine:
