@@ -3,8 +3,9 @@ PYTHON ?= python3
 VENV ?= .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed-$(shell cksum requirements.txt | cut -d' ' -f1)
+RAY_STAMP := $(VENV)/.ray-$(shell cksum requirements-ray.txt | cut -d' ' -f1)
 
-.PHONY: install train test lab tensorboard notebooks solutions exercises benchmark learning-results lint clean
+.PHONY: install install-ray sweep sweep-ray environments train test lab tensorboard notebooks solutions exercises benchmark learning-results lint clean
 
 $(STAMP): requirements.txt pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -15,12 +16,19 @@ $(STAMP): requirements.txt pyproject.toml
 
 install: $(STAMP)
 
+## The optional extra: Ray Tune for sweeps that scale out (make test needs it for tests/test_tune.py).
+$(RAY_STAMP): $(STAMP) requirements-ray.txt
+	$(PY) -m pip install --quiet -r requirements-ray.txt
+	rm -f $(VENV)/.ray-* && touch $@
+
+install-ray: $(RAY_STAMP)
+
 ## The main job: the tutorial's agent on Pendulum-v1, 200 episodes, then 5 test episodes.
 train: install
 	$(PY) -m ddpg_tf train --env Pendulum-v1 --episodes 200 --seed 0 --out runs/pendulum
 
 ## Everything CI runs.
-test: install
+test: install install-ray
 	$(PY) -m pytest
 
 ## Re-execute every course notebook in full (real runs) and write the outputs into the .ipynb files.
@@ -51,6 +59,21 @@ benchmark: install
 ## The README's learning table: seeds 0, 1, 2, 200 episodes each, 10 test episodes (about 10 minutes).
 learning-results: install
 	$(PY) benchmarks/learning.py --seeds 0 1 2 --json benchmarks/results/learning.json
+
+## The tutorial's first exercise as a sweep: learning rates, tau and noise, 3 seeds each (about 10 minutes).
+sweep: install
+	$(PY) -m ddpg_tf sweep --param actor_lr=0.0001,0.001,0.01 --param critic_lr=0.0002,0.002,0.02 \
+		--param tau=0.001,0.005,0.05 --param noise_stddev=0.05,0.2,0.5 --seeds 0 1 2 --out runs/sweep
+
+## The same sweep on Ray Tune: here by default, on a cluster with RAY_ADDRESS=auto (or ray://head:10001).
+sweep-ray: install-ray
+	$(PY) -m ddpg_tf sweep --engine ray $(if $(RAY_ADDRESS),--address $(RAY_ADDRESS),) \
+		--param actor_lr=0.0001,0.001,0.01 --param critic_lr=0.0002,0.002,0.02 \
+		--param tau=0.001,0.005,0.05 --param noise_stddev=0.05,0.2,0.5 --seeds 0 1 2 --out runs/sweep-ray
+
+## Results across environments (README table and plot; about 45 minutes; reruns skip finished runs).
+environments: install
+	$(PY) benchmarks/environments.py
 
 lint: install
 	$(PY) -m ruff check ddpg_tf tests benchmarks

@@ -1,4 +1,4 @@
-"""Command line: ``python -m ddpg_tf train ...`` and ``python -m ddpg_tf test ...``."""
+"""Command line: ``python -m ddpg_tf train ...``, ``... test ...`` and ``... sweep ...``."""
 
 from __future__ import annotations
 
@@ -33,6 +33,27 @@ def _parser() -> argparse.ArgumentParser:
     train.add_argument("--out", type=Path, default=Path("runs/pendulum"), help="output folder (default: runs/pendulum)")
     train.add_argument("--env-kwargs", type=json.loads, default={},
                        help='extra gymnasium.make arguments as JSON, e.g. \'{"continuous": true}\'')
+    train.add_argument("--no-gif", dest="gif", action="store_false",
+                       help="skip the GIF of a noise-free episode written beside the plot")
+    train.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
+                       help="progress bar on stderr (default: only when stderr is a terminal)")
+
+    sweep = commands.add_parser("sweep", help="vary one hyperparameter at a time over seeds; plot the final returns")
+    sweep.add_argument("--param", dest="params", action="append", type=_sweep_values, required=True,
+                       metavar="NAME=V1,V2,...", help="a DDPGAgent hyperparameter and its values (repeatable), "
+                       "e.g. --param actor_lr=0.0001,0.001,0.01 --param tau=0.001,0.005,0.05")
+    sweep.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2], help="seeds per value (default: 0 1 2)")
+    sweep.add_argument("--env", default="Pendulum-v1", help="gymnasium environment id (default: Pendulum-v1)")
+    sweep.add_argument("--env-kwargs", type=json.loads, default={})
+    sweep.add_argument("--episodes", type=int, default=40, help="training episodes per trial (default: 40)")
+    sweep.add_argument("--test-episodes", type=int, default=5, help="noise-free episodes per trial (default: 5)")
+    sweep.add_argument("--update-every", type=int, default=50, help="gradient steps per call (default: 50)")
+    sweep.add_argument("--engine", choices=["local", "ray"], default="local",
+                       help="local: trial after trial here; ray: Ray Tune (pip install -r requirements-ray.txt)")
+    sweep.add_argument("--address", default=None,
+                       help="Ray cluster to join, e.g. auto or ray://head:10001 (default: start Ray here)")
+    sweep.add_argument("--cpus-per-trial", type=int, default=1, help="cores Ray gives each trial (default: 1)")
+    sweep.add_argument("--out", type=Path, default=Path("runs/sweep"), help="output folder (default: runs/sweep)")
 
     test = commands.add_parser("test", help="run noise-free episodes with a saved agent")
     test.add_argument("agent", type=Path, help="folder written by DDPGAgent.save (e.g. runs/pendulum/agent)")
@@ -42,6 +63,21 @@ def _parser() -> argparse.ArgumentParser:
     test.add_argument("--seed", type=int, default=None)
     test.add_argument("--env-kwargs", type=json.loads, default={})
     return parser  # fmt: skip
+
+
+def _sweep_values(text: str) -> tuple[str, list]:
+    """``actor_lr=0.0001,0.001`` -> ("actor_lr", [0.0001, 0.001]); words stay strings (noise_type=gaussian,ou)."""
+    name, sep, values = text.partition("=")
+    if not sep or not name or not values:
+        raise argparse.ArgumentTypeError(f"expected NAME=V1,V2,..., got {text!r}")
+
+    def parse(value: str) -> object:
+        try:
+            return json.loads(value)
+        except json.JSONDecodeError:
+            return value
+
+    return name.strip(), [parse(value.strip()) for value in values.split(",")]
 
 
 def _episode_limit(env, requested: int | None) -> int:  # noqa: ANN001 - any gymnasium env
@@ -72,12 +108,14 @@ def _run_train(args: argparse.Namespace) -> None:
     start = time.perf_counter()
     history = train(agent, env, args.episodes, args.max_steps, args.batch_size, seed=args.seed,
                     update_every=args.update_every, warmup_steps=args.warmup_steps, logdir=args.logdir,
-                    **_checkpointing(args))  # fmt: skip
+                    progress=args.progress, **_checkpointing(args))  # fmt: skip
     train_seconds = time.perf_counter() - start
     plot_path = args.out / "ddpg_training.png"
     plot_rewards(history, plot_path, title=f"DDPG Training on {args.env}")
     agent.save(args.out / "agent")
     print(f"Trained in {train_seconds:.0f} s; plot: {plot_path}; agent: {args.out / 'agent'}", flush=True)
+    if args.gif:
+        _write_gif(agent, args, args.out / "episode.gif")
     test_seed = None if args.seed is None else 10_000 + args.seed  # episodes unseen in training
     test_rewards = test_agent(agent, env, args.test_episodes, args.max_steps, seed=test_seed)
     summary = {
@@ -91,6 +129,23 @@ def _run_train(args: argparse.Namespace) -> None:
         print(f"Mean test reward over {len(test_rewards)} episodes: {sum(test_rewards) / len(test_rewards):.2f}")
 
 
+def _write_gif(agent, args: argparse.Namespace, path: Path) -> None:  # noqa: ANN001 - a DDPGAgent
+    """A noise-free episode beside the plot; a rendering failure (no OpenGL for MuJoCo) only warns."""
+    import gymnasium as gym
+
+    from ddpg_tf import record_episode
+
+    try:
+        env = gym.make(args.env, render_mode="rgb_array", **args.env_kwargs)
+        seed = None if args.seed is None else 20_000 + args.seed
+        total = record_episode(agent, env, path, args.max_steps, seed=seed, every=2)
+        env.close()
+    except Exception as error:  # noqa: BLE001 - the trained agent is saved; the GIF is a bonus
+        print(f"No GIF: rendering {args.env} failed ({type(error).__name__}: {error})", flush=True)
+        return
+    print(f"GIF of a noise-free episode (total reward {total:.2f}): {path}", flush=True)
+
+
 def _run_test(args: argparse.Namespace) -> None:
     import gymnasium as gym
 
@@ -101,9 +156,35 @@ def _run_test(args: argparse.Namespace) -> None:
     test_agent(agent, env, args.episodes, _episode_limit(env, args.max_steps), seed=args.seed)
 
 
+def _run_sweep(args: argparse.Namespace) -> None:
+    from ddpg_tf.sweep import plot_sweep, summarise, sweep
+
+    values = dict(args.params)
+    settings = {"env_id": args.env, "env_kwargs": args.env_kwargs, "episodes": args.episodes,
+                "test_episodes": args.test_episodes, "update_every": args.update_every}  # fmt: skip
+    if args.engine == "ray":
+        from ddpg_tf.tune import tune_sweep
+
+        records = tune_sweep(values, args.seeds, address=args.address, cpus_per_trial=args.cpus_per_trial, **settings)
+    else:
+        records = sweep(values, args.seeds, **settings)
+    args.out.mkdir(parents=True, exist_ok=True)
+    (args.out / "sweep.json").write_text(json.dumps({"settings": settings, "engine": args.engine,
+                                                     "records": records}, indent=1) + "\n")  # fmt: skip
+    plot_sweep(records, f"Final test return on {args.env}, {args.episodes} episodes per trial").savefig(
+        args.out / "sweep.png", dpi=100
+    )
+    print("| hyperparameter | value | final test return, mean ± std | seeds |\n|---|---|---|---|")
+    for row in summarise(records):
+        print(f"| {row['parameter']} | {row['value']} | {row['mean']:.1f} ± {row['std']:.1f} | {row['seeds']} |")
+    print(f"Records: {args.out / 'sweep.json'}; plot: {args.out / 'sweep.png'}")
+
+
 def main(argv: Sequence[str] | None = None) -> None:
     args = _parser().parse_args(argv)
     if args.command == "train":
         _run_train(args)
+    elif args.command == "sweep":
+        _run_sweep(args)
     else:
         _run_test(args)

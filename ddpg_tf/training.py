@@ -16,6 +16,7 @@ import numpy as np
 from ddpg_tf.agent import DDPGAgent
 from ddpg_tf.checkpoints import load_checkpoint, save_checkpoint
 from ddpg_tf.checks import as_finite_scalar, check_env_spaces
+from ddpg_tf.progress import ProgressBar, progress_bar_wanted
 
 EpisodeCallback = Callable[[int, float, dict[str, Any]], None]
 
@@ -51,6 +52,8 @@ def train(
     checkpoint_dir: str | os.PathLike | None = None,
     checkpoint_every: int = 10,
     resume: bool = False,
+    max_total_steps: int | None = None,
+    progress: bool | None = None,
 ) -> list[float]:
     """Train ``agent`` on ``env`` and return the total reward of each episode.
 
@@ -66,9 +69,17 @@ def train(
     With ``checkpoint_dir``, the agent and the finished episodes are checkpointed every
     ``checkpoint_every`` episodes, after the last one, and on Ctrl-C; ``resume=True``
     continues from that checkpoint, and the returned history includes the earlier episodes.
+    ``max_total_steps`` ends the run after the episode in which that many environment
+    steps have been taken, for budgets counted in steps (episodes of LunarLander or
+    BipedalWalker vary in length). ``progress`` shows a progress bar with the running
+    average return on stderr; by default it is shown on a terminal and in a Jupyter
+    kernel, but not under ``DDPG_QUICK=1``, not with ``verbose=False`` and not in a log
+    file, where a bar's carriage returns would garble the episode lines.
     """
     if update_every < 1 or checkpoint_every < 1:
         raise ValueError(f"update_every and checkpoint_every must be >= 1, got {update_every}, {checkpoint_every}")
+    if max_total_steps is not None and max_total_steps < 1:
+        raise ValueError(f"max_total_steps must be >= 1 or None, got {max_total_steps}")
     if resume and checkpoint_dir is None:
         raise ValueError("resume=True needs the checkpoint_dir to resume from")
     _check_agent_fits(agent, env)
@@ -82,6 +93,8 @@ def train(
         if verbose:
             print(f"Resuming from {checkpoint_dir}: {len(rewards_history)} episodes done", flush=True)
     writer = EpisodeLogger(agent, logdir, batch_size) if logdir is not None else None
+    show_progress = progress if progress is not None else (verbose and progress_bar_wanted())
+    bar = ProgressBar(num_episodes, len(rewards_history), log_every) if show_progress else None
 
     def checkpoint() -> None:
         save_checkpoint(agent, checkpoint_dir, {"rewards": rewards_history, "total_steps": total_steps})
@@ -92,6 +105,8 @@ def train(
     snapshot = None
     try:
         for episode in range(len(rewards_history), num_episodes):
+            if max_total_steps is not None and total_steps >= max_total_steps:
+                break
             state, _ = env.reset(seed=seed if episode == 0 else None)
             episode_reward = 0.0
             losses: tuple[float, float] | None = None
@@ -123,6 +138,8 @@ def train(
             info = {"steps": total_steps, "critic_loss": None, "actor_loss": None}
             if losses is not None:
                 info["critic_loss"], info["actor_loss"] = losses
+            if bar is not None:
+                bar.update(rewards_history, total_steps)
             if writer is not None:
                 writer.log(episode, episode_reward, info)
             if on_episode_end is not None:
@@ -138,6 +155,8 @@ def train(
     finally:
         if writer is not None:
             writer.close()
+        if bar is not None:
+            bar.close()
     return rewards_history
 
 

@@ -1,10 +1,13 @@
+import io
 import json
 import re
 import subprocess
 import sys
 
 import gymnasium as gym
+import imageio.v2 as imageio
 import numpy as np
+import pytest
 
 from ddpg_tf import DDPGAgent, moving_average, plot_rewards, test_agent, train
 
@@ -74,6 +77,10 @@ def test_command_line_trains_saves_and_tests(tmp_path):
     assert result.returncode == 0, result.stderr
     assert "Episode 0, Avg Reward:" in result.stdout and "Test Episode 1, Total Reward:" in result.stdout
     assert (out / "ddpg_training.png").is_file() and (out / "agent" / "config.json").is_file()
+    # Beside the plot: a noise-free episode, every 2nd of its 41 frames (Pillow merges identical ones).
+    gif = imageio.mimread(out / "episode.gif")
+    assert 10 < len(gif) <= 21 and gif[0].shape[:2] == (500, 500)
+    assert "GIF of a noise-free episode" in result.stdout
     summary = json.loads((out / "results.json").read_text())
     assert len(summary["train_rewards"]) == 2 and len(summary["test_rewards"]) == 1
 
@@ -95,3 +102,38 @@ def test_command_line_episode_limit_defaults_to_the_environments_time_limit():
     assert _episode_limit(gym.make("Pendulum-v1"), None) == 200  # the tutorial's max_steps
     assert _episode_limit(gym.make("LunarLander-v3", continuous=True), None) == 1000
     assert _episode_limit(gym.make("Pendulum-v1"), 50) == 50
+
+
+def test_max_total_steps_ends_the_run_after_the_episode_that_reaches_the_budget():
+    env = gym.make("Pendulum-v1")
+    agent = DDPGAgent.from_env(env, seed=0)
+    steps = []
+    history = train(agent, env, 100, 50, seed=0, update_every=25, max_total_steps=120, verbose=False,
+                    on_episode_end=lambda episode, reward, info: steps.append(info["steps"]))  # fmt: skip
+    assert len(history) == 3 and steps == [50, 100, 150]
+    with pytest.raises(ValueError, match="max_total_steps"):
+        train(agent, env, 1, 10, max_total_steps=0, verbose=False)
+
+
+def test_progress_bar_goes_to_stderr_and_the_tutorial_lines_stay_on_stdout(capsys):
+    env = gym.make("Pendulum-v1")
+    agent = DDPGAgent.from_env(env, seed=0)
+    train(agent, env, 3, 20, seed=0, update_every=20, log_every=1, progress=True)
+    out, err = capsys.readouterr()
+    assert out.splitlines() == [f"Episode {i}, Avg Reward: {line.split(': ')[1]}"
+                                for i, line in enumerate(out.splitlines())]  # fmt: skip
+    assert len(out.splitlines()) == 3
+    assert "3/3" in err and "avg10=" in err and "steps=60" in err
+
+
+def test_progress_bar_is_off_by_default_in_a_log_file_and_in_quick_mode(monkeypatch):
+    from ddpg_tf.progress import progress_bar_wanted
+
+    monkeypatch.setattr("sys.stderr", io.StringIO())  # not a terminal
+    monkeypatch.delitem(sys.modules, "ipykernel", raising=False)
+    monkeypatch.setenv("DDPG_QUICK", "0")
+    assert not progress_bar_wanted()
+    monkeypatch.setitem(sys.modules, "ipykernel", sys)  # as inside a Jupyter kernel
+    assert progress_bar_wanted()
+    monkeypatch.setenv("DDPG_QUICK", "1")
+    assert not progress_bar_wanted()

@@ -1,0 +1,167 @@
+"""The README's results across environments: DDPG with stated settings, several seeds each.
+
+Each (environment, seed) trains a fresh agent for a budget of environment steps, then
+runs 10 noise-free test episodes on environment seeds it never trained on. The
+settings below are this package's, chosen for budgets a 2-core machine can run; the
+rl-baselines3-zoo figures are quoted for comparison, with their (larger) budgets.
+
+    python benchmarks/environments.py                       # every environment, seeds 0 1 2
+    python benchmarks/environments.py --envs Pendulum-v1 --seeds 0
+
+Finished runs are kept in the JSON file as they complete, and a rerun skips them, so
+a long benchmark can be stopped and continued. ``--table`` only rewrites the table and
+the plot from the JSON file.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+import gymnasium as gym  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.figure import Figure  # noqa: E402
+
+from ddpg_tf import DDPGAgent, moving_average, test_agent, train  # noqa: E402
+
+# Common to every run: 50 gradient steps every 50 environment steps (as many updates
+# as the tutorial's one-per-step, in one compiled call), batch 64, the tutorial's
+# networks (400, 300) and learning rates.
+UPDATE_EVERY = 50
+BATCH_SIZE = 64
+
+SETTINGS: dict[str, dict[str, Any]] = {
+    "Pendulum-v1": {
+        "why": "the tutorial's defaults",
+        "agent": {}, "env_kwargs": {}, "steps": 20_000, "warmup_steps": 0,
+        "zoo": {"mean": -152, "std": 94, "steps": 20_000},
+    },
+    "MountainCarContinuous-v0": {
+        "why": "OU noise of 0.5: the car must hold a push for many steps to ever see the reward",
+        "agent": {"noise_type": "ou", "noise_stddev": 0.5}, "env_kwargs": {}, "steps": 50_000, "warmup_steps": 0,
+        "zoo": {"mean": 93.5, "std": None, "steps": 300_000},
+    },
+    "LunarLander-v3": {
+        "why": "continuous=True; Gaussian noise 0.1 and 10k random warm-up steps",
+        "agent": {"noise_stddev": 0.1}, "env_kwargs": {"continuous": True}, "steps": 150_000,
+        "warmup_steps": 10_000, "zoo": {"mean": 230, "std": 92, "steps": 300_000},
+    },
+    "BipedalWalker-v3": {
+        "why": "Gaussian noise 0.1 and 10k random warm-up steps",
+        "agent": {"noise_stddev": 0.1}, "env_kwargs": {}, "steps": 150_000, "warmup_steps": 10_000,
+        "zoo": {"mean": 197, "std": 142, "steps": 1_000_000},
+    },
+    "Reacher-v5": {
+        "why": "Gaussian noise 0.1 and 5k random warm-up steps",
+        "agent": {"noise_stddev": 0.1}, "env_kwargs": {}, "steps": 50_000, "warmup_steps": 5_000,
+        "zoo": None,
+    },
+}  # fmt: skip
+
+
+def episode_limit(env: Any) -> int:
+    spec = getattr(env, "spec", None)
+    return spec.max_episode_steps if spec is not None and spec.max_episode_steps else 1000
+
+
+def run(env_id: str, seed: int, test_episodes: int) -> dict[str, Any]:
+    setting = SETTINGS[env_id]
+    env = gym.make(env_id, **setting["env_kwargs"])
+    agent = DDPGAgent.from_env(env, seed=seed, **setting["agent"])
+    curve_steps: list[int] = []
+
+    def remember_steps(episode: int, reward: float, info: dict[str, Any]) -> None:
+        curve_steps.append(int(info["steps"]))
+
+    start = time.perf_counter()
+    rewards = train(agent, env, 10**9, episode_limit(env), BATCH_SIZE, seed=seed, update_every=UPDATE_EVERY,
+                    warmup_steps=setting["warmup_steps"], max_total_steps=setting["steps"],
+                    on_episode_end=remember_steps, verbose=False)  # fmt: skip
+    seconds = time.perf_counter() - start
+    tests = test_agent(agent, env, test_episodes, episode_limit(env), seed=10_000 + seed, verbose=False)
+    env.close()
+    return {"env": env_id, "seed": seed, "train_seconds": seconds, "episodes": len(rewards),
+            "steps": curve_steps[-1], "curve_steps": curve_steps, "train_rewards": rewards,
+            "test_rewards": tests, "test_mean": float(np.mean(tests))}  # fmt: skip
+
+
+def table(runs: list[dict[str, Any]]) -> str:
+    lines = [
+        "| environment | seeds | final test return, mean ± std over seeds (each: 10 episodes) | per seed "
+        "| our budget | wall time per seed | rl-zoo DDPG (its budget) |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for env_id, setting in SETTINGS.items():
+        mine = [r for r in runs if r["env"] == env_id]
+        if not mine:
+            continue
+        means = np.array([r["test_mean"] for r in mine])
+        zoo = setting["zoo"]
+        zoo_text = "not published" if zoo is None else (
+            f"{zoo['mean']:g}" + (f" ± {zoo['std']:g}" if zoo["std"] is not None else "") + f" ({zoo['steps'] // 1000}k)"
+        )  # fmt: skip
+        per_seed = ", ".join(f"{m:.1f}" for m in means)
+        seconds = np.mean([r["train_seconds"] for r in mine])
+        lines.append(f"| {env_id} | {len(mine)} | {means.mean():.1f} ± {means.std():.1f} | {per_seed} "
+                     f"| {setting['steps'] // 1000}k steps | {seconds:.0f} s | {zoo_text} |")  # fmt: skip
+    return "\n".join(lines)
+
+
+def plot(runs: list[dict[str, Any]], path: Path) -> None:
+    env_ids = [env_id for env_id in SETTINGS if any(r["env"] == env_id for r in runs)]
+    figure = Figure(figsize=(4.2 * len(env_ids), 3.6))
+    for axes, env_id in zip(figure.subplots(1, len(env_ids), squeeze=False)[0], env_ids):
+        for r in (r for r in runs if r["env"] == env_id):
+            window = min(10, len(r["train_rewards"]))
+            smoothed = moving_average(r["train_rewards"], window)
+            axes.plot(np.array(r["curve_steps"]) / 1000, smoothed, label=f"seed {r['seed']}")
+        zoo = SETTINGS[env_id]["zoo"]
+        if zoo is not None:
+            axes.axhline(zoo["mean"], color="grey", linestyle="--", label=f"rl-zoo at {zoo['steps'] // 1000}k")
+        axes.set_title(env_id, fontsize=10)
+        axes.set_xlabel("Environment steps (thousands)")
+        axes.set_ylabel("Episode return (avg of 10)")
+        axes.grid(alpha=0.3)
+        axes.legend(fontsize=7)
+    figure.suptitle("DDPG training curves (ddpg_tf, settings in benchmarks/environments.py)", fontsize=11)
+    figure.tight_layout()
+    figure.savefig(path, dpi=90)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--envs", nargs="+", default=list(SETTINGS), choices=list(SETTINGS))
+    parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
+    parser.add_argument("--test-episodes", type=int, default=10)
+    parser.add_argument("--json", type=Path, default=Path("benchmarks/results/environments.json"))
+    parser.add_argument("--table", action="store_true", help="only redraw the table and plot from --json")
+    args = parser.parse_args()
+    results = json.loads(args.json.read_text()) if args.json.exists() else {"runs": []}
+    results["machine"] = f"{platform.machine()}, {os.cpu_count()} cores"
+    results["settings"] = {"update_every": UPDATE_EVERY, "batch_size": BATCH_SIZE, "per_env": SETTINGS}
+    done = {(r["env"], r["seed"]) for r in results["runs"]}
+    for env_id in [] if args.table else args.envs:
+        for seed in args.seeds:
+            if (env_id, seed) in done:
+                continue
+            print(f"--- {env_id}, seed {seed}, {SETTINGS[env_id]['steps']} steps ---", flush=True)
+            outcome = run(env_id, seed, args.test_episodes)
+            print(f"test mean {outcome['test_mean']:.1f} after {outcome['train_seconds']:.0f} s", flush=True)
+            results["runs"].append(outcome)
+            args.json.parent.mkdir(parents=True, exist_ok=True)
+            args.json.write_text(json.dumps(results, indent=1))
+    args.json.write_text(json.dumps(results, indent=1))
+    plot(results["runs"], args.json.with_suffix(".png"))
+    print(table(results["runs"]))
+
+
+if __name__ == "__main__":
+    main()

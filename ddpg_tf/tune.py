@@ -1,0 +1,85 @@
+"""The sweep of ``ddpg_tf.sweep`` on Ray Tune, so the same trials can run on a cluster.
+
+Ray is an optional extra (``pip install -r requirements-ray.txt``); nothing else in
+``ddpg_tf`` imports it. Locally, ``tune_sweep`` starts Ray on this machine's cores and
+runs ``cpus_per_trial``-core trials side by side; with ``address="auto"`` (on a cluster
+node) or ``address="ray://head:10001"`` it joins a running cluster instead and Ray
+spreads the trials over its machines, each with ``ddpg_tf`` installed. The trials and
+the records are those of the local ``sweep``, and a seed gives the same result either way.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from collections.abc import Iterable, Mapping, Sequence
+from typing import Any
+
+from ddpg_tf.sweep import Record, evaluate_config, sweep_trials
+
+
+def _run_trial(config: dict[str, Any]) -> None:
+    """One Ray Tune trial: a sweep trial, reported to Tune as its final result."""
+    import tensorflow as tf
+    from ray import tune
+
+    threads = int(config["cpus_per_trial"])
+    try:  # keep each trial to its share of cores, as Ray reserved them
+        tf.config.threading.set_intra_op_parallelism_threads(threads)
+        tf.config.threading.set_inter_op_parallelism_threads(threads)
+    except RuntimeError:
+        pass  # TensorFlow already started in this worker: its threads are set
+    trial = config["trial"]
+    outcome = evaluate_config({trial["parameter"]: trial["value"]}, trial["seed"], **config["run_settings"])
+    tune.report({"final_return": outcome["final_return"], "train_seconds": outcome["train_seconds"],
+                 "train_rewards": outcome["train_rewards"]})  # fmt: skip
+
+
+def tune_sweep(
+    values: Mapping[str, Sequence[Any]],
+    seeds: Iterable[int] = (0, 1, 2),
+    *,
+    address: str | None = None,
+    cpus_per_trial: int = 1,
+    storage_path: str | os.PathLike | None = None,
+    name: str = "ddpg_sweep",
+    **run_settings: Any,
+) -> list[Record]:
+    """Run the one-at-a-time sweep on Ray Tune; returns the records ``sweep`` would, in its order."""
+    try:
+        import ray
+        from ray import tune
+    except ImportError as error:
+        raise ImportError("tune_sweep needs Ray: pip install -r requirements-ray.txt") from error
+
+    trials = sweep_trials(values, seeds)
+    started_here = not ray.is_initialized()
+    if started_here:
+        ray.init(address=address, include_dashboard=False, logging_level="ERROR", log_to_driver=False)
+    storage = os.path.abspath(storage_path) if storage_path is not None else tempfile.mkdtemp(prefix="ddpg_tune_")
+    try:
+        tuner = tune.Tuner(
+            tune.with_resources(_run_trial, {"cpu": cpus_per_trial}),
+            param_space={"trial": tune.grid_search(trials), "cpus_per_trial": cpus_per_trial,
+                         "run_settings": dict(run_settings)},  # fmt: skip
+            tune_config=tune.TuneConfig(metric="final_return", mode="max"),
+            run_config=tune.RunConfig(name=name, storage_path=storage, verbose=0),
+        )
+        results = tuner.fit()
+        errors = [result.error for result in results if result.error is not None]
+        if errors:
+            raise RuntimeError(f"{len(errors)} of {len(trials)} Ray Tune trials failed; the first: {errors[0]}")
+        by_trial = {}
+        for result in results:
+            trial = result.config["trial"]
+            by_trial[(trial["parameter"], repr(trial["value"]), trial["seed"])] = result.metrics
+    finally:
+        if started_here:
+            ray.shutdown()
+    records = []
+    for trial in trials:
+        metrics = by_trial[(trial["parameter"], repr(trial["value"]), trial["seed"])]
+        records.append({**trial, "final_return": float(metrics["final_return"]),
+                        "train_seconds": float(metrics["train_seconds"]),
+                        "train_rewards": list(metrics["train_rewards"])})  # fmt: skip
+    return records
