@@ -105,9 +105,10 @@ def table(runs: list[dict[str, Any]]) -> str:
             continue
         means = np.array([r["test_mean"] for r in mine])
         zoo = setting["zoo"]
-        zoo_text = "not published" if zoo is None else (
-            f"{zoo['mean']:g}" + (f" ± {zoo['std']:g}" if zoo["std"] is not None else "") + f" ({zoo['steps'] // 1000}k)"
-        )  # fmt: skip
+        zoo_text = "not published"
+        if zoo is not None:
+            spread = f" ± {zoo['std']:g}" if zoo["std"] is not None else ""
+            zoo_text = f"{zoo['mean']:g}{spread} ({zoo['steps'] // 1000}k steps)"
         per_seed = ", ".join(f"{m:.1f}" for m in means)
         seconds = np.mean([r["train_seconds"] for r in mine])
         lines.append(f"| {env_id} | {len(mine)} | {means.mean():.1f} ± {means.std():.1f} | {per_seed} "

@@ -89,8 +89,9 @@ def sweep(
         outcome = evaluate_config({trial["parameter"]: trial["value"]}, trial["seed"], **run_settings)
         records.append({**trial, **outcome})
         if verbose:
-            print(f"{trial['parameter']}={trial['value']!r}, seed {trial['seed']}: "
-                  f"final return {outcome['final_return']:.1f} ({outcome['train_seconds']:.0f} s)", flush=True)  # fmt: skip
+            name, value, seed = trial["parameter"], trial["value"], trial["seed"]
+            final, seconds = outcome["final_return"], outcome["train_seconds"]
+            print(f"{name}={value!r}, seed {seed}: final return {final:.1f} ({seconds:.0f} s)", flush=True)
     return records
 
 
