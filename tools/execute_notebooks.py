@@ -21,6 +21,14 @@ import nbclient
 KERNELSPEC = {"name": "python3", "display_name": "Python 3 (ipykernel)", "language": "python"}
 
 
+def settle_carriage_returns(text: str) -> str:
+    """What a terminal would show: each line keeps only what follows its last carriage return.
+
+    A progress bar redraws itself with ``\\r``; saved raw, every redraw would stay in the file.
+    """
+    return "\n".join(line.rstrip("\r").rsplit("\r", 1)[-1] for line in text.split("\n"))
+
+
 def execute(script: Path, timeout: int) -> float:
     notebook = jupytext.read(script)
     notebook.metadata["kernelspec"] = KERNELSPEC
@@ -29,6 +37,10 @@ def execute(script: Path, timeout: int) -> float:
         notebook, timeout=timeout, kernel_name="python3", resources={"metadata": {"path": str(script.parent)}}
     )
     client.execute()
+    for cell in notebook.cells:
+        for output in cell.get("outputs", []):
+            if output.get("output_type") == "stream":
+                output["text"] = settle_carriage_returns(output["text"])
     jupytext.write(notebook, script.with_suffix(".ipynb"))
     return time.perf_counter() - start
 
