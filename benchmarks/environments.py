@@ -118,8 +118,13 @@ def table(runs: list[dict[str, Any]]) -> str:
 
 def plot(runs: list[dict[str, Any]], path: Path) -> None:
     env_ids = [env_id for env_id in SETTINGS if any(r["env"] == env_id for r in runs)]
-    figure = Figure(figsize=(4.2 * len(env_ids), 3.6))
-    for axes, env_id in zip(figure.subplots(1, len(env_ids), squeeze=False)[0], env_ids):
+    columns = min(3, len(env_ids))
+    rows = -(-len(env_ids) // columns)
+    figure = Figure(figsize=(4.6 * columns, 3.6 * rows))
+    grid = figure.subplots(rows, columns, squeeze=False).ravel()
+    for axes in grid[len(env_ids) :]:
+        axes.set_visible(False)
+    for axes, env_id in zip(grid, env_ids):
         for r in (r for r in runs if r["env"] == env_id):
             window = min(10, len(r["train_rewards"]))
             smoothed = moving_average(r["train_rewards"], window)

@@ -69,7 +69,9 @@ print("critic parameters:", agent.critic.count_params())
 #
 # `train` is the tutorial's loop: act with noise, step, store, one update per step. It
 # prints `Episode N, Avg Reward: ...` every 10 episodes, the mean over the last 10
-# episodes (at episode 0 that is a single episode). We time the whole run.
+# episodes (at episode 0 that is a single episode). In Jupyter and on a terminal a
+# progress bar under those lines shows the episodes done, the same 10-episode average and
+# the steps so far (the tests' quick mode leaves it out). We time the whole run.
 
 # %%
 start = time.perf_counter()

@@ -189,7 +189,7 @@ check("Task 3: train_for_steps", check_train_for_steps)
 #   of one untrained policy's crashes.
 #
 # Both keep the tutorial's networks (400, 300 units), which are the sizes rl-baselines3-zoo
-# uses for DDPG on all three; the budget is the real difference. The budgets here (30k, 60k
+# uses for DDPG on all three; the budget is the real difference. The budgets here (50k, 60k
 # and 60k steps) are what a notebook can run in about 12 minutes on 2 CPU cores; the zoo's
 # published DDPG runs took 300k, 300k and 1M steps. `benchmarks/environments.py` runs the
 # changed settings on 3 seeds with larger budgets (the README's table).
@@ -203,7 +203,7 @@ def changed_settings(env_id: str) -> tuple[dict, int]:
 
 
 RUNS = {
-    "MountainCarContinuous-v0": ({}, budget(30_000, 300)),
+    "MountainCarContinuous-v0": ({}, budget(50_000, 300)),
     "LunarLander-v3": ({"continuous": True}, budget(60_000, 300)),
     "BipedalWalker-v3": ({}, budget(60_000, 300)),
 }
@@ -244,7 +244,32 @@ if results:
 # %% [markdown] tags=["solution"]
 # ## What the runs show
 #
-# ANALYSIS
+# Seed 0, one run per arm, the numbers printed above (the six runs took 12 minutes here).
+# One seed each: read them as what happened on this seed.
+#
+# * **MountainCar: exploration decides it, then budget.** With the tutorial's noise the
+#   agent learned to stand still (test -0.2): pushing costs a little, and jiggling noise
+#   never showed it the +100 at the top, so doing nothing is the best it knows. With
+#   Ornstein-Uhlenbeck noise of 0.5 the training average climbed from about 37k steps and
+#   reached 90 by 45k; its noise-free test scores 92.5 (the zoo's DDPG: 93.5 after 300k).
+#   An earlier full run of this notebook, with 30k steps instead of 50k, scored -0.0 for
+#   **both** arms: this seed had not yet learned at 30k. In the benchmark (50k steps, three
+#   seeds) the same settings gave 92.0, 63.4 and -99.9: one seed in three fails.
+# * **LunarLander: not landed in 60k steps.** The changed settings' training returns went
+#   higher (last 10 episodes: 124.6 against -11.0, after a peak near 240 at 57k steps), but
+#   the noise-free test is 3.6 against -24.5: neither policy lands reliably yet. With 150k
+#   steps (the benchmark) the same settings scored 233, -18 and 133 on three seeds.
+# * **BipedalWalker: neither walks** (the course's end is worth about +300). The defaults'
+#   walker made long episodes (50 in 60k steps) of about -167 and tests at -181.1; the
+#   changed settings made short ones (244 episodes) and test at -26.9, which is not walking
+#   either. At 150k steps the benchmark gives -122 ± 14 over three seeds; the zoo's 197 took
+#   a million steps.
+#
+# What it takes, then: exploration that suits the task (OU noise for the sparse mountain
+# car, where it made the difference between nothing and the goal), warm-up and smaller
+# noise for the two bodies (better training curves here, not yet better tests), and above
+# all budget: 50k steps is enough for the mountain car on some seeds, LunarLander needs
+# 150k or more, and BipedalWalker a million.
 
 # %% [markdown]
 # ## Going further

@@ -11,12 +11,14 @@ it, so both files of the pair hold the same cells.
 from __future__ import annotations
 
 import argparse
+import re
 import sys
 import time
 from pathlib import Path
 
 import jupytext
 import nbclient
+import nbformat
 
 KERNELSPEC = {"name": "python3", "display_name": "Python 3 (ipykernel)", "language": "python"}
 
@@ -29,6 +31,22 @@ def settle_carriage_returns(text: str) -> str:
     return "\n".join(line.rstrip("\r").rsplit("\r", 1)[-1] for line in text.split("\n"))
 
 
+PROGRESS_BAR = re.compile(r"\d+%\|")
+
+
+def tidy_progress_bars(notebook: nbformat.NotebookNode) -> None:
+    """Keep a progress bar's last state only: the kernel sends every redraw as an output of its own."""
+    for cell in notebook.cells:
+        outputs = cell.get("outputs", [])
+        for output in outputs:
+            if output.get("output_type") == "stream":
+                output["text"] = settle_carriage_returns(output["text"])
+        bars = [i for i, o in enumerate(outputs) if o.get("output_type") == "stream" and o.get("name") == "stderr"
+                and PROGRESS_BAR.search(o["text"])]  # fmt: skip
+        if bars:
+            cell["outputs"] = [o for i, o in enumerate(outputs) if i not in bars[:-1]]
+
+
 def execute(script: Path, timeout: int) -> float:
     notebook = jupytext.read(script)
     notebook.metadata["kernelspec"] = KERNELSPEC
@@ -37,10 +55,7 @@ def execute(script: Path, timeout: int) -> float:
         notebook, timeout=timeout, kernel_name="python3", resources={"metadata": {"path": str(script.parent)}}
     )
     client.execute()
-    for cell in notebook.cells:
-        for output in cell.get("outputs", []):
-            if output.get("output_type") == "stream":
-                output["text"] = settle_carriage_returns(output["text"])
+    tidy_progress_bars(notebook)
     jupytext.write(notebook, script.with_suffix(".ipynb"))
     return time.perf_counter() - start
 

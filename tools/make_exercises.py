@@ -79,6 +79,8 @@ def main() -> int:
             if not target.is_file() or target.read_text() != text:
                 stale.append(target)
             continue
+        if target.is_file() and target.read_text() == text and target.with_suffix(".ipynb").is_file():
+            continue  # unchanged: rewriting would only give the cells new random ids
         target.write_text(text)
         jupytext.write(jupytext.reads(text, fmt="py:percent"), target.with_suffix(".ipynb"))
         print(f"wrote {target.relative_to(ROOT)} and its .ipynb")

@@ -1,0 +1,185 @@
+# ---
+# jupyter:
+#   jupytext:
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#       format_version: '1.3'
+#       jupytext_version: 1.19.6
+#   kernelspec:
+#     display_name: Python 3 (ipykernel)
+#     language: python
+#     name: python3
+# ---
+
+# %% [markdown]
+# # Exercise 1 · Hyperparameters: learning rates, tau and exploration noise
+#
+# The tutorial's agent uses actor lr 0.001, critic lr 0.002, tau 0.005 and Gaussian action
+# noise of standard deviation 0.2. Are those good values for Pendulum-v1, and how much do
+# they matter? One training run cannot say: two seeds of the same settings can differ by
+# hundreds of reward points. So the experiment here is a **sweep**:
+#
+# * change **one** hyperparameter at a time, keep the others at the tutorial's defaults;
+# * train each value on **several seeds**;
+# * score each run by its **final test return**: the mean of noise-free episodes on
+#   environment seeds it never trained on, so exploration noise does not blur the score;
+# * plot the final return against each value, one dot per seed.
+#
+# **Your tasks**
+#
+# 1. `final_test_return(hyperparameters, seed, episodes)`: train a fresh agent, return its test mean.
+# 2. `run_sweep(values, seeds, evaluate)`: the one-at-a-time loop, running each distinct
+#    setting once (the default value appears in every row of the sweep).
+# 3. Read the plot and write down your conclusions.
+#
+# The budget is short on purpose (40 episodes, where the defaults have learned on every seed
+# we tried), so that the sweep runs in minutes and the differences in learning speed show.
+
+# %%
+# %matplotlib inline
+import gymnasium as gym
+import numpy as np
+from IPython.display import display
+
+from ddpg_tf import DDPGAgent, test_agent, train
+from ddpg_tf.course import budget
+from ddpg_tf.exercise import check
+from ddpg_tf.sweep import plot_sweep, summarise
+
+EPISODES = budget(40, 1)
+TEST_EPISODES = budget(5, 1)
+SEEDS = budget([0, 1, 2], [0])
+
+# %% [markdown]
+# ## Task 1: one trial
+#
+# Make `Pendulum-v1`, build the agent with `DDPGAgent.from_env(env, seed=seed, **hyperparameters)`,
+# train it for `episodes` episodes with `train(..., seed=seed, update_every=50, verbose=False)`
+# (50 gradient steps every 50 environment steps: as many updates as the tutorial's rhythm,
+# faster), then return the mean of `TEST_EPISODES` episodes of
+# `test_agent(..., seed=10_000 + seed, verbose=False)`.
+
+# %%
+def final_test_return(hyperparameters: dict, seed: int, episodes: int = EPISODES) -> float:
+    # YOUR CODE HERE
+    raise NotImplementedError()
+
+
+# %%
+def check_final_test_return():
+    first = final_test_return({}, seed=0, episodes=1)
+    assert isinstance(first, float), f"return a float, got {type(first).__name__}"
+    assert -2000 < first <= 0, f"a Pendulum return lies between about -1700 and 0, got {first}"
+    again = final_test_return({}, seed=0, episodes=1)
+    assert again == first, f"the same seed gave {first} and {again}: seed the agent and the environment"
+    other = final_test_return({"noise_stddev": 0.0}, seed=1, episodes=1)
+    assert other != first, "another seed and setting gave the same return: are they passed on?"
+
+
+check("Task 1: final_test_return", check_final_test_return)
+
+# %% [markdown]
+# ## Task 2: the sweep loop
+#
+# `values` maps a hyperparameter name to the values to try, e.g. `{"tau": [0.001, 0.005, 0.05]}`.
+# Return one record per (name, value, seed), in that order, as a dict
+# `{"parameter": name, "value": value, "seed": seed, "final_return": ...}`. Call
+# `evaluate(hyperparameters, seed)` only once per distinct setting: a value equal to the
+# default (`DEFAULTS[name]`) is the same run as the plain defaults, `{}`, on that seed.
+
+# %%
+DEFAULTS = {"actor_lr": 0.001, "critic_lr": 0.002, "tau": 0.005, "noise_stddev": 0.2}
+
+
+def run_sweep(values: dict, seeds: list, evaluate=final_test_return) -> list[dict]:
+    # YOUR CODE HERE
+    raise NotImplementedError()
+
+
+# %%
+def check_run_sweep():
+    calls = []
+
+    def fake_evaluate(hyperparameters, seed):
+        calls.append((dict(hyperparameters), seed))
+        return -100.0 * seed - 1000 * sum(hyperparameters.values())
+
+    values = {"tau": [0.001, 0.005], "noise_stddev": [0.2, 0.5]}
+    records = run_sweep(values, [0, 1], evaluate=fake_evaluate)
+    assert isinstance(records, list), f"return a list of records, got {type(records).__name__}"
+    order = [(r["parameter"], r["value"], r["seed"]) for r in records]
+    expected = [(name, value, seed) for name, vs in values.items() for value in vs for seed in (0, 1)]
+    assert order == expected, f"records should come as {expected}, got {order}"
+    assert records[0]["final_return"] == -1.0, "each record's final_return is what evaluate returned for it"
+    assert len(calls) == 6, (
+        f"evaluate ran {len(calls)} times; the 8 records need 6 distinct runs "
+        "(tau=0.005 and noise_stddev=0.2 are both the defaults, {}, on each seed)"
+    )
+    assert ({}, 0) in calls, "a default value should be evaluated as the plain defaults, {}"
+
+
+check("Task 2: run_sweep", check_run_sweep)
+
+# %% [markdown]
+# ## The sweep
+#
+# Three values per hyperparameter, spread by factors of about ten around the default (tau
+# and the noise by less, since they have natural ranges), on three seeds: 27 distinct runs
+# of 40 episodes. This takes about 8 minutes on a 2-core CPU. In the quick test mode it is
+# one episode on one seed, two values each.
+
+# %%
+VALUES = budget(
+    {"actor_lr": [0.0001, 0.001, 0.01], "critic_lr": [0.0002, 0.002, 0.02],
+     "tau": [0.001, 0.005, 0.05], "noise_stddev": [0.05, 0.2, 0.5]},
+    {"actor_lr": [0.001, 0.01], "critic_lr": [0.002, 0.02], "tau": [0.005, 0.05], "noise_stddev": [0.2, 0.5]},
+)
+try:
+    records = run_sweep(VALUES, SEEDS)
+except NotImplementedError:
+    records = None
+    print("Finish tasks 1 and 2 to run the sweep.")
+
+# %%
+if records is not None:
+    print(f"{'hyperparameter':>14} | {'value':>7} | mean ± std over seeds | per seed")
+    for row in summarise(records):
+        per_seed = [round(r["final_return"]) for r in records
+                    if r["parameter"] == row["parameter"] and r["value"] == row["value"]]
+        print(f"{row['parameter']:>14} | {row['value']:>7g} | {row['mean']:8.1f} ± {row['std']:6.1f}  | {per_seed}")
+
+# %%
+if records is not None:
+    figure = plot_sweep(records, f"Pendulum-v1: final test return after {EPISODES} episodes "
+                                 f"({len(SEEDS)} seeds; each dot one seed)")
+    display(figure)
+
+# %% [markdown]
+# ## Task 3: your conclusions
+#
+# Look at the table and the plot. For each hyperparameter: does the default sit in a good
+# range? Which direction hurts, and does it hurt every seed or only some? Which differences
+# are larger than the spread between seeds, and which would you not trust from three seeds?
+# Write your answer in a markdown cell here.
+
+# %% [markdown]
+# ## Scaling the sweep out
+#
+# The loop above runs one trial after another, which is right for a laptop and for
+# learning. The same sweep is in the package as `ddpg_tf.sweep.sweep(VALUES, SEEDS)`, and
+# on **Ray Tune** as `ddpg_tf.tune.tune_sweep(VALUES, SEEDS)`, which returns the same
+# records (a seed gives the same result on either). Ray is an optional extra:
+#
+# ```bash
+# pip install -r requirements-ray.txt
+# make sweep-ray                       # Ray started on this machine, one trial per core
+# make sweep-ray RAY_ADDRESS=auto      # on a node of a running Ray cluster: trials spread over it
+# python -m ddpg_tf sweep --engine ray --address ray://head:10001 --param tau=0.001,0.005,0.05
+# ```
+#
+# Each trial is independent, so a cluster with *n* free cores runs *n* of them at once; a
+# sweep of 27 runs that takes 8 minutes here becomes as long as the slowest trial. Tune
+# also offers what a grid cannot: random or Bayesian search over ranges, and schedulers
+# such as ASHA that stop poor trials early, which matters once a trial is an hour, not
+# fifteen seconds.

@@ -1,0 +1,228 @@
+# ---
+# jupyter:
+#   jupytext:
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#       format_version: '1.3'
+#       jupytext_version: 1.19.6
+#   kernelspec:
+#     display_name: Python 3 (ipykernel)
+#     language: python
+#     name: python3
+# ---
+
+# %% [markdown]
+# # Exercise 2 · Other environments: MountainCar, LunarLander, BipedalWalker
+#
+# The tutorial's agent learns Pendulum-v1 in a few dozen episodes. The tutorial then
+# suggests trying it elsewhere. Three classic continuous-control tasks, each hard in its own way:
+#
+# | environment | observation, action | what makes it hard |
+# |---|---|---|
+# | `MountainCarContinuous-v0` | 2, 1 | the reward is **sparse**: +100 only at the hilltop, and every push costs a little, so "do nothing" looks best until the top has been seen once |
+# | `LunarLander-v3` with `continuous=True` (the tutorial's `LunarLanderContinuous-v2`) | 8, 2 | episodes end in a crash or a landing; early on, most data is crashes |
+# | `BipedalWalker-v3` | 24, 4 | a long task (1,600 steps) with a body to coordinate; published DDPG runs take a million steps |
+#
+# **Your tasks**
+#
+# 1. `describe(env_id, **env_kwargs)`: what the agent has to fit: sizes, bounds, time limit.
+# 2. `mountain_car_settings()`: exploration that can find the hilltop.
+# 3. `train_for_steps(...)`: train on a budget of **environment steps** (episodes differ in length here).
+#
+# Then the notebook runs the tutorial's defaults and the changed settings on each
+# environment, on one seed, and compares them.
+
+# %%
+import time
+
+import gymnasium as gym
+import matplotlib.pyplot as plt
+import numpy as np
+
+from ddpg_tf import DDPGAgent, moving_average, test_agent, train
+from ddpg_tf.course import budget, is_quick
+from ddpg_tf.exercise import check
+
+# %% [markdown]
+# ## Task 1: what the agent has to fit
+#
+# Return a dict with `state_dim`, `action_dim`, `low`, `high` (lists of floats) and
+# `time_limit` (the episode length at which gymnasium truncates, from `env.spec`).
+
+# %%
+def describe(env_id: str, **env_kwargs) -> dict:
+    # YOUR CODE HERE
+    raise NotImplementedError()
+
+
+# %%
+def check_describe():
+    lander = describe("LunarLander-v3", continuous=True)
+    assert isinstance(lander, dict), f"return a dict, got {type(lander).__name__}"
+    assert lander["state_dim"] == 8 and lander["action_dim"] == 2, f"LunarLander has 8 and 2, got {lander}"
+    assert lander["low"] == [-1.0, -1.0] and lander["high"] == [1.0, 1.0], f"bounds are [-1, 1], got {lander}"
+    walker = describe("BipedalWalker-v3")
+    assert walker["time_limit"] == 1600, f"BipedalWalker is cut off at 1600 steps, got {walker['time_limit']}"
+
+
+check("Task 1: describe", check_describe)
+
+# %%
+for env_id, kwargs in [("Pendulum-v1", {}), ("MountainCarContinuous-v0", {}),
+                       ("LunarLander-v3", {"continuous": True}), ("BipedalWalker-v3", {})]:
+    try:
+        print(f"{env_id:>26}: {describe(env_id, **kwargs)}")
+    except NotImplementedError:
+        print("Finish task 1 to see the four environments side by side.")
+        break
+
+# %% [markdown]
+# ## Task 2: exploration for the mountain car
+#
+# With the tutorial's noise (Gaussian, standard deviation 0.2, drawn afresh each step) the
+# car jiggles at the bottom of the valley: pushes that change direction every step cancel
+# out. To climb, the car must rock: push one way for tens of steps, then the other.
+# Return the `DDPGAgent` keyword arguments (e.g. `noise_type`, `noise_stddev`) that make an
+# untrained agent's exploration cover the valley. The check measures how far the car
+# travels, over 5 exploring episodes on each of 3 seeds, with your settings.
+
+# %%
+def mountain_car_settings() -> dict:
+    # YOUR CODE HERE
+    raise NotImplementedError()
+
+
+# %%
+def exploration_range(agent_settings: dict, seeds=(0, 1, 2), episodes: int = 5) -> float:
+    """The span of car positions an untrained, exploring agent visits (mean over seeds)."""
+    spans = []
+    for seed in seeds:
+        env = gym.make("MountainCarContinuous-v0")
+        agent = DDPGAgent.from_env(env, seed=seed, **agent_settings)
+        act = agent.policy_snapshot(add_noise=True)
+        positions = []
+        for episode in range(episodes):
+            state, _ = env.reset(seed=100 * seed + episode)
+            agent.noise.reset()
+            done = False
+            while not done:
+                state, _, terminated, truncated, _ = env.step(act(state))
+                positions.append(state[0])
+                done = terminated or truncated
+        spans.append(max(positions) - min(positions))
+    return float(np.mean(spans))
+
+
+def check_mountain_car_settings():
+    settings = mountain_car_settings()
+    assert isinstance(settings, dict), f"return a dict of DDPGAgent arguments, got {type(settings).__name__}"
+    span = exploration_range(settings)
+    assert span >= 1.0, (
+        f"the car's positions span {span:.2f} of the 1.8 wide track (the tutorial's noise: about 0.4); "
+        "it needs 1.0 or more to rock up the hills"
+    )
+
+
+check("Task 2: mountain_car_settings", check_mountain_car_settings)
+
+# %% [markdown]
+# ## Task 3: a budget in environment steps
+#
+# Train a fresh agent (`DDPGAgent.from_env(env, seed=seed, **agent_settings)`) for
+# `steps` environment steps with `train(..., max_total_steps=steps, warmup_steps=warmup_steps,
+# update_every=50, seed=seed, verbose=False)`, episodes of at most `max_steps` steps (the
+# environment's time limit when `None`), then test it for `test_episodes` noise-free
+# episodes on seeds `10_000 + seed` onwards. Return a dict with `history` (the episode
+# returns), `steps` (the step count after each episode), `test_mean` and `seconds` (the
+# training wall time).
+
+# %%
+def train_for_steps(env_id: str, env_kwargs: dict, agent_settings: dict, steps: int, warmup_steps: int = 0,
+                    seed: int = 0, max_steps: int | None = None, test_episodes: int = 5) -> dict:
+    # YOUR CODE HERE
+    raise NotImplementedError()
+
+
+# %%
+def check_train_for_steps():
+    run = train_for_steps("Pendulum-v1", {}, {}, steps=250, test_episodes=1)
+    assert isinstance(run, dict), f"return a dict, got {type(run).__name__}"
+    assert len(run["history"]) == 2, f"250 steps of 200-step episodes end after 2 episodes, got {len(run['history'])}"
+    assert run["steps"] == [200, 400], f"steps after each episode should be [200, 400], got {run['steps']}"
+    assert -2000 < run["test_mean"] <= 0 and run["seconds"] > 0, f"implausible test_mean or seconds: {run}"
+
+
+check("Task 3: train_for_steps", check_train_for_steps)
+
+# %% [markdown]
+# ## Defaults against what it takes
+#
+# For each environment, two runs on seed 0 with the same budget:
+#
+# * **defaults**: the tutorial's agent unchanged (Gaussian noise 0.2, no warm-up);
+# * **changed**: MountainCar gets the exploration from task 2; LunarLander and
+#   BipedalWalker get smaller noise (0.1: these bodies tip over when shaken) and 10,000
+#   steps of uniformly random actions first, so the critic starts from varied data instead
+#   of one untrained policy's crashes.
+#
+# Both keep the tutorial's networks (400, 300 units), which are the sizes rl-baselines3-zoo
+# uses for DDPG on all three; the budget is the real difference. The budgets here (50k, 60k
+# and 60k steps) are what a notebook can run in about 12 minutes on 2 CPU cores; the zoo's
+# published DDPG runs took 300k, 300k and 1M steps. `benchmarks/environments.py` runs the
+# changed settings on 3 seeds with larger budgets (the README's table).
+
+# %%
+def changed_settings(env_id: str) -> tuple[dict, int]:
+    """The agent arguments and warm-up steps of the 'changed' runs."""
+    if env_id == "MountainCarContinuous-v0":
+        return mountain_car_settings(), 0
+    return {"noise_stddev": 0.1}, 10_000
+
+
+RUNS = {
+    "MountainCarContinuous-v0": ({}, budget(50_000, 300)),
+    "LunarLander-v3": ({"continuous": True}, budget(60_000, 300)),
+    "BipedalWalker-v3": ({}, budget(60_000, 300)),
+}
+results = {}
+for env_id, (env_kwargs, steps) in RUNS.items():
+    try:
+        settings, warmup = changed_settings(env_id)
+        for arm, (agent_settings, warmup_steps) in {"defaults": ({}, 0),
+                                                    "changed": (settings, budget(warmup, 100))}.items():
+            run = train_for_steps(env_id, env_kwargs, agent_settings, steps, warmup_steps, seed=0,
+                                  max_steps=budget(None, 100), test_episodes=budget(5, 1))
+            results[env_id, arm] = run
+            print(f"{env_id:>26} {arm:>8}: {len(run['history']):4d} episodes, {run['steps'][-1]:6d} steps, "
+                  f"{run['seconds']:5.0f} s; last-10 average {np.mean(run['history'][-10:]):8.1f}, "
+                  f"test mean {run['test_mean']:8.1f}")
+    except NotImplementedError:
+        print("Finish tasks 2 and 3 to run the comparison.")
+        break
+
+# %%
+if results:
+    fig, axes = plt.subplots(1, len(RUNS), figsize=(15, 4))
+    for ax, env_id in zip(axes, RUNS):
+        for arm in ("defaults", "changed"):
+            if (env_id, arm) in results:
+                run = results[env_id, arm]
+                window = min(10, len(run["history"]))
+                ax.plot(np.array(run["steps"]) / 1000, moving_average(run["history"], window), label=arm)
+        ax.set_title(env_id)
+        ax.set_xlabel("Environment steps (thousands)")
+        ax.set_ylabel("Episode return (10-episode average)")
+        ax.grid(alpha=0.3)
+        ax.legend()
+    fig.suptitle("Seed 0: the tutorial's defaults against the changed settings" + (" (quick mode)" if is_quick() else ""))
+    fig.tight_layout()
+    plt.show()
+
+# %% [markdown]
+# ## Going further
+#
+# * Run a second and third seed before believing any of these numbers: on MountainCar in
+#   particular, one seed finds the hilltop and another never does.
+# * BipedalWalker needs an order of magnitude more steps than fit here. TD3 (twin critics,
+#   delayed actor updates, target smoothing) is the usual next step after DDPG on it.
