@@ -191,10 +191,10 @@ env.close()
 # * With the tutorial's loop and defaults, seed 0 learns Pendulum in about 30 episodes and
 #   keeps it: the progress lines from episode 30 to the end read between -124 and -197
 #   (-128 at episode 190; the tutorial reports -198).
-# * The 200 episodes (40,000 environment steps, one gradient step each) took 198 s in the
-#   run stored here, about 200 steps/s, on a 2-core CPU machine that other jobs were
-#   using at the same time (an earlier run of this same notebook, with the same rewards to
-#   the last digit, took 163 s). The tutorial's eager code needs over half an hour for
+# * The 200 episodes (40,000 environment steps, one gradient step each) took 153 s in the
+#   run stored here, about 260 steps/s, on a 2-core CPU machine with nothing else running
+#   (earlier runs of this same notebook, with the same rewards to the last digit, took
+#   163 s and, with other jobs on the machine, 198 s). The tutorial's eager code needs over half an hour for
 #   the same run on such a machine; the package compiles each update into one XLA call
 #   and keeps the replay buffer in a preallocated array.
 # * The agent is saved in `run_dir() / "pendulum_agent"`, the rewards in
