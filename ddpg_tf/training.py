@@ -87,9 +87,9 @@ def train(
         env.action_space.seed(seed)
     rewards_history: list[float] = []
     total_steps = 0
-    progress = load_checkpoint(agent, checkpoint_dir) if resume else None
-    if progress is not None:
-        rewards_history, total_steps = list(progress["rewards"]), int(progress["total_steps"])
+    saved = load_checkpoint(agent, checkpoint_dir) if resume else None
+    if saved is not None:
+        rewards_history, total_steps = list(saved["rewards"]), int(saved["total_steps"])
         if verbose:
             print(f"Resuming from {checkpoint_dir}: {len(rewards_history)} episodes done", flush=True)
     writer = EpisodeLogger(agent, logdir, batch_size) if logdir is not None else None

@@ -123,7 +123,7 @@ def test_progress_bar_goes_to_stderr_and_the_tutorial_lines_stay_on_stdout(capsy
     assert out.splitlines() == [f"Episode {i}, Avg Reward: {line.split(': ')[1]}"
                                 for i, line in enumerate(out.splitlines())]  # fmt: skip
     assert len(out.splitlines()) == 3
-    assert "3/3" in err and "avg10=" in err and "steps=60" in err
+    assert "3/3" in err and "avg1=" in err and "steps=60" in err  # the window is log_every, as in the lines
 
 
 def test_progress_bar_is_off_by_default_in_a_log_file_and_in_quick_mode(monkeypatch):
