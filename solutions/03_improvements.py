@@ -273,11 +273,16 @@ for name in VARIANTS:
 #   episode, which helps on sparse-reward tasks; on Pendulum the plain Gaussian noise was
 #   enough, and the adaptive scale starts from a guess (0.1) it has to adapt away from.
 # * **Layer normalisation did not learn at all within this budget** (test means -1283,
-#   -1287, -1552, no seed near -400). We did not tune anything for it. One plausible
-#   reason, not measured here: after normalisation every hidden feature has unit scale, so
-#   the critic's output layer alone must grow to Q values in the hundreds, and with Adam at
-#   lr 0.002 that takes many steps. Trying `layer_norm=True` with a larger budget, a higher
-#   critic learning rate, or scaled rewards would test it.
+#   -1287, -1552, no seed near -400). We did not tune anything for it. A later look (outside
+#   this notebook, seed 0) found the actor, not the critic: with layer norm every state's
+#   hidden features have the same statistics, so the untrained actor already chose about
+#   +1.6 to +1.9 for every state, and after 200 updates it chose -2.0 for every state (the
+#   tanh saturated, spread 0.0), after which its gradient vanishes. More budget does not fix
+#   that: 150 episodes on seed 0 (with `update_every=50`) still tested at -1283, and with a
+#   critic lr of 0.01 the first 90 episodes were identical to the lr 0.002 run, reward for
+#   reward, since a constant action does not listen to the critic. The DDPG paper's small last-layer initialisation, U(-3e-3, 3e-3), which
+#   OpenAI Baselines uses with layer norm, let seed 1 learn in 50 episodes (test -126) but
+#   not seed 0: a lead, not yet a fix.
 #
 # The exercise to take away: an improvement from a paper is a hypothesis for your task, and
 # a comparison on several seeds at equal budget is how to check it.
