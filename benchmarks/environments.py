@@ -31,6 +31,7 @@ import numpy as np  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
 from ddpg_tf import DDPGAgent, moving_average, test_agent, train  # noqa: E402
+from ddpg_tf.training import episode_limit  # noqa: E402
 
 # Common to every run: 50 gradient steps every 50 environment steps (as many updates
 # as the tutorial's one-per-step, in one compiled call), batch 64, the tutorial's
@@ -65,11 +66,6 @@ SETTINGS: dict[str, dict[str, Any]] = {
         "zoo": None,
     },
 }  # fmt: skip
-
-
-def episode_limit(env: Any) -> int:
-    spec = getattr(env, "spec", None)
-    return spec.max_episode_steps if spec is not None and spec.max_episode_steps else 1000
 
 
 def run(env_id: str, seed: int, test_episodes: int) -> dict[str, Any]:

@@ -80,14 +80,6 @@ def _sweep_values(text: str) -> tuple[str, list]:
     return name.strip(), [parse(value.strip()) for value in values.split(",")]
 
 
-def _episode_limit(env, requested: int | None) -> int:  # noqa: ANN001 - any gymnasium env
-    """The requested limit, else the environment's own time limit (Pendulum: 200), else 1000."""
-    if requested is not None:
-        return requested
-    spec = getattr(env, "spec", None)
-    return spec.max_episode_steps if spec is not None and spec.max_episode_steps else 1000
-
-
 def _checkpointing(args: argparse.Namespace) -> dict:
     if not (args.checkpoint_every or args.resume):
         return {}
@@ -99,10 +91,11 @@ def _run_train(args: argparse.Namespace) -> None:
     import gymnasium as gym
 
     from ddpg_tf import DDPGAgent, plot_rewards, test_agent, train
+    from ddpg_tf.training import episode_limit
 
     args.out.mkdir(parents=True, exist_ok=True)
     env = gym.make(args.env, **args.env_kwargs)
-    args.max_steps = _episode_limit(env, args.max_steps)
+    args.max_steps = episode_limit(env, args.max_steps)
     agent = DDPGAgent.from_env(env, noise_stddev=args.noise_stddev, seed=args.seed)
     print(f"Training DDPG on {args.env} for {args.episodes} episodes (seed {args.seed})", flush=True)
     start = time.perf_counter()
@@ -150,10 +143,11 @@ def _run_test(args: argparse.Namespace) -> None:
     import gymnasium as gym
 
     from ddpg_tf import DDPGAgent, test_agent
+    from ddpg_tf.training import episode_limit
 
     agent = DDPGAgent.load(args.agent)
     env = gym.make(args.env, **args.env_kwargs)
-    test_agent(agent, env, args.episodes, _episode_limit(env, args.max_steps), seed=args.seed)
+    test_agent(agent, env, args.episodes, episode_limit(env, args.max_steps), seed=args.seed)
 
 
 def _run_sweep(args: argparse.Namespace) -> None:

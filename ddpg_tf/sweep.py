@@ -60,10 +60,10 @@ def evaluate_config(
     import gymnasium as gym
 
     from ddpg_tf.agent import DDPGAgent
-    from ddpg_tf.training import test_agent, train
+    from ddpg_tf.training import episode_limit, test_agent, train
 
     env = gym.make(env_id, **dict(env_kwargs or {}))
-    limit = env.spec.max_episode_steps if env.spec is not None and env.spec.max_episode_steps else 1000
+    limit = episode_limit(env)
     agent = DDPGAgent.from_env(env, seed=seed, **dict(hyperparameters))
     start = time.perf_counter()
     history = train(agent, env, episodes, limit, batch_size, seed=seed, update_every=update_every, verbose=False)

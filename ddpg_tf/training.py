@@ -35,6 +35,14 @@ def _check_agent_fits(agent: DDPGAgent, env: Any) -> None:
         )
 
 
+def episode_limit(env: Any, requested: int | None = None) -> int:
+    """The requested limit, else the environment's own time limit (Pendulum: 200), else 1000."""
+    if requested is not None:
+        return requested
+    spec = getattr(env, "spec", None)
+    return spec.max_episode_steps if spec is not None and spec.max_episode_steps else 1000
+
+
 def train(
     agent: DDPGAgent,
     env: Any,

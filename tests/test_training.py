@@ -96,12 +96,13 @@ def test_command_line_help():
     assert result.returncode == 0 and "--episodes" in result.stdout and "--seed" in result.stdout
 
 
-def test_command_line_episode_limit_defaults_to_the_environments_time_limit():
-    from ddpg_tf.cli import _episode_limit
+def test_episode_limit_defaults_to_the_environments_time_limit():
+    from ddpg_tf.training import episode_limit
 
-    assert _episode_limit(gym.make("Pendulum-v1"), None) == 200  # the tutorial's max_steps
-    assert _episode_limit(gym.make("LunarLander-v3", continuous=True), None) == 1000
-    assert _episode_limit(gym.make("Pendulum-v1"), 50) == 50
+    assert episode_limit(gym.make("Pendulum-v1")) == 200  # the tutorial's max_steps
+    assert episode_limit(gym.make("LunarLander-v3", continuous=True), None) == 1000
+    assert episode_limit(gym.make("BipedalWalker-v3")) == 1600
+    assert episode_limit(gym.make("Pendulum-v1"), 50) == 50
 
 
 def test_max_total_steps_ends_the_run_after_the_episode_that_reaches_the_budget():
