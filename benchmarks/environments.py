@@ -72,17 +72,18 @@ def run(env_id: str, seed: int, test_episodes: int) -> dict[str, Any]:
     setting = SETTINGS[env_id]
     env = gym.make(env_id, **setting["env_kwargs"])
     agent = DDPGAgent.from_env(env, seed=seed, **setting["agent"])
+    limit = episode_limit(env)
     curve_steps: list[int] = []
 
     def remember_steps(episode: int, reward: float, info: dict[str, Any]) -> None:
         curve_steps.append(int(info["steps"]))
 
     start = time.perf_counter()
-    rewards = train(agent, env, 10**9, episode_limit(env), BATCH_SIZE, seed=seed, update_every=UPDATE_EVERY,
+    rewards = train(agent, env, 10**9, limit, BATCH_SIZE, seed=seed, update_every=UPDATE_EVERY,
                     warmup_steps=setting["warmup_steps"], max_total_steps=setting["steps"],
                     on_episode_end=remember_steps, verbose=False)  # fmt: skip
     seconds = time.perf_counter() - start
-    tests = test_agent(agent, env, test_episodes, episode_limit(env), seed=10_000 + seed, verbose=False)
+    tests = test_agent(agent, env, test_episodes, limit, seed=10_000 + seed, verbose=False)
     env.close()
     return {"env": env_id, "seed": seed, "train_seconds": seconds, "episodes": len(rewards),
             "steps": curve_steps[-1], "curve_steps": curve_steps, "train_rewards": rewards,

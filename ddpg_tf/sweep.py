@@ -113,8 +113,7 @@ def plot_sweep(records: Sequence[Record], title: str = "Final test return agains
     for axes, name in zip(figure.subplots(1, len(names), squeeze=False)[0], names):
         mine = [record for record in records if record["parameter"] == name]
         axes.scatter([r["value"] for r in mine], [r["final_return"] for r in mine], s=14, alpha=0.6, label="one seed")
-        rows = [row for row in summarise(mine)]
-        rows.sort(key=lambda row: row["value"])
+        rows = sorted(summarise(mine), key=lambda row: row["value"])
         axes.plot([row["value"] for row in rows], [row["mean"] for row in rows], "o-", color="black", label="mean")
         if all(r["value"] > 0 for r in mine) and max(r["value"] for r in mine) / min(r["value"] for r in mine) > 20:
             axes.set_xscale("log")

@@ -43,8 +43,9 @@ def tidy_progress_bars(notebook: nbformat.NotebookNode) -> None:
                 output["text"] = settle_carriage_returns(output["text"])
         bars = [i for i, o in enumerate(outputs) if o.get("output_type") == "stream" and o.get("name") == "stderr"
                 and PROGRESS_BAR.search(o["text"])]  # fmt: skip
-        if bars:
-            cell["outputs"] = [o for i, o in enumerate(outputs) if i not in bars[:-1]]
+        superseded = set(bars[:-1])
+        if superseded:
+            cell["outputs"] = [o for i, o in enumerate(outputs) if i not in superseded]
 
 
 def execute(script: Path, timeout: int) -> float:

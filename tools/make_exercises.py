@@ -75,11 +75,12 @@ def main() -> int:
     for solution_path in sorted((ROOT / "solutions").glob("[0-9]*.py")):
         target = ROOT / "exercises" / solution_path.name
         text = generated(solution_path)
+        current = target.read_text() if target.is_file() else None
         if args.check:
-            if not target.is_file() or target.read_text() != text:
+            if current != text:
                 stale.append(target)
             continue
-        if target.is_file() and target.read_text() == text and target.with_suffix(".ipynb").is_file():
+        if current == text and target.with_suffix(".ipynb").is_file():
             continue  # unchanged: rewriting would only give the cells new random ids
         target.write_text(text)
         jupytext.write(jupytext.reads(text, fmt="py:percent"), target.with_suffix(".ipynb"))
