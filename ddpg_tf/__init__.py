@@ -1,11 +1,9 @@
 """DDPG in TensorFlow 2 / Keras 3, shaped like the tutorial the course follows."""
 
-import os
-
-# TensorFlow prints a page of C++ start-up notices; keep the course output readable.
-# Set TF_CPP_MIN_LOG_LEVEL yourself before importing to see them.
-os.environ.setdefault("TF_CPP_MIN_LOG_LEVEL", "2")
-
+# First, before anything loads TensorFlow: importing this module loads it with its
+# start-up log lines hidden (they look like errors in Jupyter). DDPG_TF_STARTUP_LOG=1
+# shows them again; see ddpg_tf/quiet_tensorflow.py.
+from ddpg_tf import quiet_tensorflow as _quiet_tensorflow  # noqa: F401
 from ddpg_tf.agent import DDPGAgent, soft_update
 from ddpg_tf.envs import DataCentreCoolingEnv, VehicleControlEnv
 from ddpg_tf.networks import Actor, Critic

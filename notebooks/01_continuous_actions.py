@@ -31,6 +31,7 @@
 #    joints grows, against the single forward pass that DDPG's actor needs.
 
 # %%
+import ddpg_tf  # first: importing it hides TensorFlow's start-up log lines
 import time
 
 import gymnasium as gym

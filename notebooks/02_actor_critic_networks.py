@@ -31,6 +31,7 @@
 # bounds.
 
 # %%
+import ddpg_tf  # first: importing it hides TensorFlow's start-up log lines
 import sys
 from pathlib import Path
 

@@ -32,6 +32,7 @@
 # limits stored as terminal states, and target networks that are never copied.
 
 # %%
+import ddpg_tf  # first: importing it hides TensorFlow's start-up log lines
 import sys
 from pathlib import Path
 

@@ -34,6 +34,7 @@
 # | noise decay | `noise_stddev=0.5, noise_decay=0.97, min_noise_stddev=0.05` | constant noise: large at first, shrinking every episode |
 
 # %%
+import ddpg_tf  # first: importing it hides TensorFlow's start-up log lines
 import json
 import time
 
