@@ -20,18 +20,16 @@ import json
 import os
 import platform
 import sys
-import time
 from pathlib import Path
 from typing import Any
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-import gymnasium as gym  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
-from ddpg_tf import DDPGAgent, moving_average, test_agent, train  # noqa: E402
-from ddpg_tf.training import episode_limit  # noqa: E402
+from ddpg_tf import moving_average  # noqa: E402
+from ddpg_tf.evaluation import train_and_test  # noqa: E402
 
 # Common to every run: 50 gradient steps every 50 environment steps (as many updates
 # as the tutorial's one-per-step, in one compiled call), batch 64, the tutorial's
@@ -70,24 +68,13 @@ SETTINGS: dict[str, dict[str, Any]] = {
 
 def run(env_id: str, seed: int, test_episodes: int) -> dict[str, Any]:
     setting = SETTINGS[env_id]
-    env = gym.make(env_id, **setting["env_kwargs"])
-    agent = DDPGAgent.from_env(env, seed=seed, **setting["agent"])
-    limit = episode_limit(env)
-    curve_steps: list[int] = []
-
-    def remember_steps(episode: int, reward: float, info: dict[str, Any]) -> None:
-        curve_steps.append(int(info["steps"]))
-
-    start = time.perf_counter()
-    rewards = train(agent, env, 10**9, limit, BATCH_SIZE, seed=seed, update_every=UPDATE_EVERY,
-                    warmup_steps=setting["warmup_steps"], max_total_steps=setting["steps"],
-                    on_episode_end=remember_steps, verbose=False)  # fmt: skip
-    seconds = time.perf_counter() - start
-    tests = test_agent(agent, env, test_episodes, limit, seed=10_000 + seed, verbose=False)
-    env.close()
-    return {"env": env_id, "seed": seed, "train_seconds": seconds, "episodes": len(rewards),
-            "steps": curve_steps[-1], "curve_steps": curve_steps, "train_rewards": rewards,
-            "test_rewards": tests, "test_mean": float(np.mean(tests))}  # fmt: skip
+    outcome = train_and_test(env_id, seed, hyperparameters=setting["agent"], env_kwargs=setting["env_kwargs"],
+                             max_total_steps=setting["steps"], warmup_steps=setting["warmup_steps"],
+                             test_episodes=test_episodes, update_every=UPDATE_EVERY, batch_size=BATCH_SIZE)  # fmt: skip
+    return {"env": env_id, "seed": seed, "train_seconds": outcome["train_seconds"],
+            "episodes": len(outcome["train_rewards"]), "steps": outcome["curve_steps"][-1],
+            "curve_steps": outcome["curve_steps"], "train_rewards": outcome["train_rewards"],
+            "test_rewards": outcome["test_rewards"], "test_mean": outcome["final_return"]}  # fmt: skip
 
 
 def table(runs: list[dict[str, Any]]) -> str:

@@ -13,10 +13,10 @@ The public methods are the tutorial's (``get_action``, ``update``,
 
 from __future__ import annotations
 
-import json
+import dataclasses
+import inspect
 import os
-import zipfile
-from collections.abc import Callable, Sequence
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -25,15 +25,15 @@ import numpy as np
 import tensorflow as tf
 
 from ddpg_tf.checks import action_bounds, as_vector, check_env_spaces
+from ddpg_tf.hyperparameters import Hyperparameters
 from ddpg_tf.networks import Actor, Critic, build_actor, build_critic
-from ddpg_tf.noise import NOISE_TYPES
+from ddpg_tf.noise import NOISE_TYPES, Exploration, ParameterNoise
+from ddpg_tf.persistence import load_agent, restore_agent, save_agent
 from ddpg_tf.prioritized_replay import PrioritizedReplayBuffer
 from ddpg_tf.replay_buffer import ReplayBuffer
+from ddpg_tf.seeding import seed_sequence
 
-SAVE_FORMAT = "ddpg_tf-agent"
-SAVE_VERSION = 1
 NETWORKS = ("actor", "critic", "target_actor", "target_critic")
-OPTIMIZERS = ("actor_optimizer", "critic_optimizer")
 
 
 def soft_update(target: keras.Model, online: keras.Model, tau: Any) -> None:
@@ -42,8 +42,55 @@ def soft_update(target: keras.Model, online: keras.Model, tau: Any) -> None:
         target_var.assign(tau * online_var + (1.0 - tau) * target_var)
 
 
+def _signature_with_hyperparameters(init: Callable[..., None]) -> inspect.Signature:
+    """``__init__``'s signature with each hyperparameter as a keyword, for ``help()`` and editors."""
+    positional = [p for p in inspect.signature(init).parameters.values() if p.kind is not p.VAR_KEYWORD]
+    defaults = Hyperparameters.defaults()
+    keywords = [
+        inspect.Parameter(name, inspect.Parameter.KEYWORD_ONLY, default=defaults[name], annotation=field.type)
+        for field in dataclasses.fields(Hyperparameters)
+        for name in [field.name]
+    ]
+    return inspect.Signature(positional + keywords, return_annotation=None)
+
+
+class CompiledFunctions:
+    """The agent's compiled TensorFlow functions, from an explicit table, each traced on first use.
+
+    Calling a concrete function skips ``tf.function``'s per-call argument matching,
+    which on these small networks costs more than the maths (about 0.25 ms of a
+    0.4 ms policy call here), so each entry is traced once for fixed input signatures.
+    """
+
+    def __init__(self, table: dict[str, tuple[Callable[..., Any], list[tf.TensorSpec]]], jit_compile: bool) -> None:
+        self.table = table
+        self.jit_compile = jit_compile
+        self._traced: dict[str, Any] = {}
+
+    def __getitem__(self, name: str) -> Any:
+        if name not in self._traced:
+            if name not in self.table:
+                raise KeyError(f"no compiled function {name!r}; the table has {sorted(self.table)}")
+            function, specs = self.table[name]
+            self._traced[name] = tf.function(function, jit_compile=self.jit_compile).get_concrete_function(*specs)
+        return self._traced[name]
+
+
 class DDPGAgent:
-    """Deep Deterministic Policy Gradient with the tutorial's names and defaults."""
+    """Deep Deterministic Policy Gradient with the tutorial's names and defaults.
+
+    ``DDPGAgent(state_dim, action_dim, action_high)`` as in the tutorial, or
+    ``DDPGAgent.from_env(env)``. Every keyword argument is a field of
+    ``ddpg_tf.hyperparameters.Hyperparameters`` (its docstring and
+    ``python -m ddpg_tf train --help`` list them with their meaning and defaults).
+
+    :param state_dim: length of the observation vector.
+    :param action_dim: number of action dimensions.
+    :param action_high: upper action bound, a scalar or one per dimension.
+    :param action_low: lower action bound; ``None`` means ``-action_high`` (the tutorial's symmetric case).
+    :param hyperparameters: ``actor_lr=0.001, critic_lr=0.002, gamma=0.99, tau=0.005,
+        noise_stddev=0.2, noise_type="gaussian", ...``: see ``Hyperparameters``.
+    """
 
     def __init__(
         self,
@@ -51,102 +98,92 @@ class DDPGAgent:
         action_dim: int,
         action_high: Any,
         action_low: Any = None,
-        *,
-        actor_lr: float = 0.001,
-        critic_lr: float = 0.002,
-        gamma: float = 0.99,
-        tau: float = 0.005,
-        noise_stddev: float = 0.2,
-        noise_type: str = "gaussian",
-        noise_decay: float = 1.0,
-        min_noise_stddev: float = 0.0,
-        buffer_capacity: int = 100000,
-        hidden_units: Sequence[int] = (400, 300),
-        layer_norm: bool = False,
-        prioritized_replay: bool = False,
-        per_alpha: float = 0.6,
-        per_beta: float = 0.4,
-        per_beta_steps: int = 100000,
-        jit_compile: bool = True,
-        seed: int | None = None,
+        **hyperparameters: Any,
     ) -> None:
         if int(state_dim) < 1:
             raise ValueError(f"state_dim must be a positive integer, got {state_dim}")
-        if noise_type not in NOISE_TYPES:
-            raise ValueError(f"noise_type must be one of {sorted(NOISE_TYPES)}, got {noise_type!r}")
-        if not 0.0 <= gamma <= 1.0 or not 0.0 < tau <= 1.0:
-            raise ValueError(f"need 0 <= gamma <= 1 and 0 < tau <= 1, got gamma={gamma}, tau={tau}")
+        self.config = config = Hyperparameters.from_mapping(hyperparameters)
         self.state_dim = int(state_dim)
         self.action_dim = int(action_dim)
         self.action_low, self.action_high = action_bounds(self.action_dim, action_high, action_low)
-        self.gamma = float(gamma)
-        self.tau = float(tau)
-        self.seed = seed
-        self.hyperparameters: dict[str, Any] = dict(
-            actor_lr=actor_lr, critic_lr=critic_lr, gamma=gamma, tau=tau, noise_stddev=noise_stddev,
-            noise_type=noise_type, noise_decay=noise_decay, min_noise_stddev=min_noise_stddev,
-            buffer_capacity=buffer_capacity, hidden_units=list(hidden_units), layer_norm=layer_norm,
-            prioritized_replay=prioritized_replay, per_alpha=per_alpha, per_beta=per_beta,
-            per_beta_steps=per_beta_steps, jit_compile=jit_compile, seed=seed,
-        )  # fmt: skip
+        self.gamma = float(config.gamma)
+        self.tau = float(config.tau)
+        self.seed = config.seed
 
-        noise_seed, buffer_seed = np.random.SeedSequence(seed).spawn(2) if seed is not None else (None, None)
-        if seed is not None:
-            keras.utils.set_random_seed(seed)  # the networks' initial weights
-        self.actor = build_actor(self._make_actor(hidden_units, layer_norm), self.state_dim)
-        self.critic = build_critic(Critic(hidden_units, layer_norm), self.state_dim, self.action_dim)
-        self.target_actor = build_actor(self._make_actor(hidden_units, layer_norm), self.state_dim)
-        self.target_critic = build_critic(Critic(hidden_units, layer_norm), self.state_dim, self.action_dim)
+        # With no seed, the generators follow numpy's global state (keras.utils.set_random_seed).
+        noise_seed, buffer_seed = seed_sequence(config.seed).spawn(2)
+        if config.seed is not None:
+            keras.utils.set_random_seed(config.seed)  # the networks' initial weights
+        self.actor = self._new_actor()
+        self.critic = build_critic(self._new_critic(), self.state_dim, self.action_dim)
+        self.target_actor = self._new_actor()
+        self.target_critic = build_critic(self._new_critic(), self.state_dim, self.action_dim)
         # Built above, so get_weights() is not empty and this really copies.
         self.target_actor.set_weights(self.actor.get_weights())
         self.target_critic.set_weights(self.critic.get_weights())
 
-        self.actor_optimizer = keras.optimizers.Adam(learning_rate=actor_lr)
-        self.critic_optimizer = keras.optimizers.Adam(learning_rate=critic_lr)
+        self.actor_optimizer = keras.optimizers.Adam(learning_rate=config.actor_lr)
+        self.critic_optimizer = keras.optimizers.Adam(learning_rate=config.critic_lr)
         self.actor_optimizer.build(self.actor.trainable_variables)
         self.critic_optimizer.build(self.critic.trainable_variables)
 
-        if prioritized_replay:
+        if config.prioritized_replay:
             self.buffer: ReplayBuffer = PrioritizedReplayBuffer(
-                buffer_capacity, self.state_dim, self.action_dim, buffer_seed, per_alpha, per_beta, per_beta_steps
-            )
+                config.buffer_capacity, self.state_dim, self.action_dim, buffer_seed,
+                config.per_alpha, config.per_beta, config.per_beta_steps,
+            )  # fmt: skip
         else:
-            self.buffer = ReplayBuffer(buffer_capacity, self.state_dim, self.action_dim, seed=buffer_seed)
-        self.noise = NOISE_TYPES[noise_type](
-            self.action_dim, noise_stddev, decay=noise_decay, min_stddev=min_noise_stddev, seed=noise_seed
-        )
-        # Parameter noise acts through a perturbed copy of the actor, redrawn each episode.
-        self.perturbed_actor: Actor | None = None
-        if self.noise.kind == "parameter":
-            self.perturbed_actor = build_actor(self._make_actor(hidden_units, layer_norm), self.state_dim)
-            self._perturb_actor()
-        self._jit_compile = jit_compile
-        self._compiled: dict[str, Any] = {}
+            self.buffer = ReplayBuffer(config.buffer_capacity, self.state_dim, self.action_dim, seed=buffer_seed)
+        self.noise: Exploration = NOISE_TYPES[config.noise_type](
+            self.action_dim, config.noise_stddev, decay=config.noise_decay, min_stddev=config.min_noise_stddev,
+            seed=noise_seed,
+        )  # fmt: skip
+        if isinstance(self.noise, ParameterNoise):
+            self.noise.bind(self.actor, self._new_actor)  # explores with a perturbed copy, redrawn each episode
+        self._compiled = CompiledFunctions(self._compiled_table(), config.jit_compile)
 
-    def _concrete(self, name: str) -> Any:
-        """The compiled policy or learning step, traced once for fixed input signatures.
+    def _new_actor(self) -> Actor:
+        actor = Actor(self.action_dim, self.action_high, self.action_low, self.config.hidden_units,
+                      self.config.layer_norm)  # fmt: skip
+        return build_actor(actor, self.state_dim)
 
-        Calling a concrete function skips ``tf.function``'s per-call argument
-        matching, which on these small networks costs more than the maths
-        (about 0.25 ms of a 0.4 ms policy call here).
-        """
-        if name not in self._compiled:
-            width = 2 * self.state_dim + self.action_dim + 2
-            batch_spec = [tf.TensorSpec([None, None, width], tf.float32), tf.TensorSpec([2], tf.float32)]
-            if name in ("policy", "perturbed_policy"):
-                actor = self.actor if name == "policy" else self.perturbed_actor
-                function, specs = actor.call, [tf.TensorSpec([None, self.state_dim], tf.float32)]
-            elif name == "learn":
-                function, specs = self._learn_steps_graph, batch_spec
-            else:  # "learn_weighted": prioritized replay's importance weights in, TD errors out
-                function = self._learn_weighted_steps_graph
-                specs = [*batch_spec, tf.TensorSpec([None, None, 1], tf.float32)]
-            compiled = tf.function(function, jit_compile=self._jit_compile)
-            self._compiled[name] = compiled.get_concrete_function(*specs)
-        return self._compiled[name]
+    def _new_critic(self) -> Critic:
+        return Critic(self.config.hidden_units, self.config.layer_norm)
 
-    def _make_actor(self, hidden_units: Sequence[int], layer_norm: bool) -> Actor:
-        return Actor(self.action_dim, self.action_high, self.action_low, hidden_units, layer_norm)
+    def _compiled_table(self) -> dict[str, tuple[Callable[..., Any], list[tf.TensorSpec]]]:
+        """Every compiled function the agent calls, with the input signature it is traced for."""
+        states = tf.TensorSpec([None, self.state_dim], tf.float32)
+        batches = tf.TensorSpec([None, None, self.buffer.row_width], tf.float32)
+        rates = tf.TensorSpec([2], tf.float32)  # gamma, tau
+        weights = tf.TensorSpec([None, None, 1], tf.float32)
+        table = {
+            "policy": (self.actor.call, [states]),
+            "learn": (self._learn_steps_graph, [batches, rates]),
+            # prioritized replay: importance weights in, TD errors out
+            "learn_weighted": (self._learn_weighted_steps_graph, [batches, rates, weights]),
+        }
+        perturbed = getattr(self.noise, "perturbed_actor", None)
+        if perturbed is not None:
+            table["perturbed_policy"] = (perturbed.call, [states])
+        return table
+
+    @property
+    def hyperparameters(self) -> dict[str, Any]:
+        """The agent's settings as a plain dict (what ``config.json`` saves); ``gamma``/``tau`` as now set."""
+        return {**self.config.to_dict(), "gamma": self.gamma, "tau": self.tau}
+
+    def networks(self) -> dict[str, keras.Model]:
+        """Every network the agent holds, by name (parameter noise adds its perturbed actor)."""
+        models = {name: getattr(self, name) for name in NETWORKS}
+        perturbed = getattr(self.noise, "perturbed_actor", None)
+        if perturbed is not None:
+            models["perturbed_actor"] = perturbed
+        return models
+
+    @property
+    def perturbed_actor(self) -> Actor | None:
+        """Parameter noise's perturbed copy of the actor, or ``None`` with action noise."""
+        return getattr(self.noise, "perturbed_actor", None)
 
     @classmethod
     def from_env(cls, env: Any, **hyperparameters: Any) -> DDPGAgent:
@@ -167,13 +204,16 @@ class DDPGAgent:
 
     # --- acting ---
     def get_action(self, state: Any, add_noise: bool = True) -> np.ndarray:
-        """The actor's action for one state, plus noise if asked, clipped to the bounds.
+        """The actor's action for one state, plus exploration if asked, clipped to the bounds.
 
-        With ``noise_type="parameter"`` the noisy action comes from the perturbed actor instead.
+        :param state: one observation, shape ``(state_dim,)``.
+        :param add_noise: explore (training) or not (testing). With
+            ``noise_type="parameter"`` the exploring action comes from the perturbed actor.
+        :return: float32 action of shape ``(action_dim,)`` inside ``[action_low, action_high]``.
         """
         state = as_vector(state, self.state_dim, "state")
         perturbed = add_noise and self.perturbed_actor is not None
-        policy = self._concrete("perturbed_policy" if perturbed else "policy")
+        policy = self._compiled["perturbed_policy" if perturbed else "policy"]
         return self._finish_action(policy(tf.constant(state[None])).numpy()[0], add_noise)
 
     def policy_snapshot(self, add_noise: bool = True) -> Callable[[Any], np.ndarray]:
@@ -182,8 +222,7 @@ class DDPGAgent:
         Faster than ``get_action`` (no TensorFlow call), and exactly as right until
         the actor's weights change: take a new snapshot after every update.
         """
-        perturbed = add_noise and self.perturbed_actor is not None
-        forward = (self.perturbed_actor if perturbed else self.actor).numpy_forward()
+        forward = (self.noise.acting_actor(self.actor) if add_noise else self.actor).numpy_forward()
 
         def act(state: Any) -> np.ndarray:
             return self._finish_action(forward(as_vector(state, self.state_dim, "state")), add_noise)
@@ -191,9 +230,9 @@ class DDPGAgent:
         return act
 
     def _finish_action(self, action: np.ndarray, add_noise: bool) -> np.ndarray:
-        """Add action noise (not with parameter noise: the perturbed actor explored already) and clip."""
-        if add_noise and self.perturbed_actor is None:
-            action = action + self.noise.sample()
+        """Add the exploration's noise (none for parameter noise: its actor explored already) and clip."""
+        if add_noise:
+            action = self.noise.add_to(action)
         return np.clip(action, self.action_low, self.action_high).astype(np.float32)
 
     # --- learning ---
@@ -213,16 +252,13 @@ class DDPGAgent:
         if self.buffer.size() < batch_size:
             return None
         rates = tf.constant(np.array([self.gamma, self.tau], dtype=np.float32))
-        if isinstance(self.buffer, PrioritizedReplayBuffer):
-            # All n batches are drawn before the call, so within one call the
-            # priorities lag by up to n - 1 steps; with update_every=1 they never lag.
-            batches, weights, indices = self.buffer.sample_prioritized(num_updates, batch_size)
-            learn = self._concrete("learn_weighted")
-            critic_loss, actor_loss, td_errors = learn(tf.constant(batches), rates, tf.constant(weights))
-            self.buffer.update_priorities(indices, td_errors.numpy())
-        else:
-            batches = self.buffer.sample_packed(num_updates, batch_size)
-            critic_loss, actor_loss = self._concrete("learn")(tf.constant(batches), rates)
+        batches = self.buffer.sample_for_update(num_updates, batch_size)
+        if batches.weights is None:
+            critic_loss, actor_loss = self._compiled["learn"](tf.constant(batches.rows), rates)
+        else:  # the buffer weights the update and wants the TD errors back
+            learn = self._compiled["learn_weighted"]
+            critic_loss, actor_loss, td_errors = learn(tf.constant(batches.rows), rates, tf.constant(batches.weights))
+            self.buffer.update_priorities(batches.indices, td_errors.numpy())
         return float(critic_loss), float(actor_loss)
 
     def bellman_targets(self, rewards: Any, next_states: Any, dones: Any, gamma: Any = None) -> tf.Tensor:
@@ -289,71 +325,36 @@ class DDPGAgent:
         soft_update(self.target_critic, self.critic, self.tau)
 
     def end_episode(self, batch_size: int = 64) -> None:
-        """Called by ``train`` after each episode: decays the noise and resets it.
+        """Called by ``train`` after each episode: the exploration decays, resets or adapts.
 
-        With parameter noise, this is also where the perturbation scale adapts (on
-        ``batch_size`` replayed states) and a new perturbed actor is drawn.
+        Parameter noise adapts its scale on ``batch_size`` replayed states (once the
+        buffer holds that many) and draws a new perturbed actor.
         """
-        self.noise.end_episode()
-        self.noise.reset()
-        if self.perturbed_actor is not None:
-            if self.buffer.size() >= batch_size:
-                self.noise.adapt(self.perturbation_distance(batch_size))
-            self._perturb_actor()
+        enough = self.buffer.size() >= batch_size
+        self.noise.end_episode((lambda: self.buffer.uniform_sample(batch_size)[0]) if enough else None)
 
     def perturbation_distance(self, batch_size: int = 64) -> float:
         """RMS difference between the actor's and the perturbed actor's actions on replayed states."""
-        if self.perturbed_actor is None:
+        if not isinstance(self.noise, ParameterNoise):
             raise ValueError("perturbation_distance needs noise_type='parameter'")
-        states = tf.constant(self.buffer.sample(batch_size)[0])
-        difference = self.actor(states) - self.perturbed_actor(states)
-        return float(tf.sqrt(tf.reduce_mean(tf.square(difference))))
+        return self.noise.distance(self.buffer.uniform_sample(batch_size)[0])
 
-    def _perturb_actor(self) -> None:
-        """Copy the actor into ``perturbed_actor`` with noise on its Dense layers (not on layer norm)."""
-        assert self.perturbed_actor is not None
-        source_layers = [*self.actor.hidden, self.actor.output_layer]
-        target_layers = [*self.perturbed_actor.hidden, self.perturbed_actor.output_layer]
-        for source, target in zip(source_layers, target_layers, strict=True):
-            weights = source.get_weights()
-            if isinstance(source, keras.layers.Dense):
-                weights = self.noise.perturb(weights)
-            target.set_weights(weights)
-
-    # --- saving and loading ---
-    def _network_names(self) -> tuple[str, ...]:
-        return NETWORKS + (("perturbed_actor",) if self.perturbed_actor is not None else ())
-
+    # --- saving and loading (ddpg_tf.persistence) ---
     def save(self, path: str | os.PathLike) -> Path:
         """Write the agent to the folder ``path``: networks, optimizers, buffer and settings.
 
         ``actor.keras`` there can also be loaded on its own with ``keras.models.load_model``.
         """
-        folder = Path(path)
-        folder.mkdir(parents=True, exist_ok=True)
-        arrays: dict[str, np.ndarray] = {}
-        for name in self._network_names():
-            for i, weight in enumerate(getattr(self, name).get_weights()):
-                arrays[f"{name}/{i}"] = weight
-        for name in OPTIMIZERS:
-            for i, variable in enumerate(getattr(self, name).variables):
-                arrays[f"{name}/{i}"] = np.asarray(variable)
-        np.savez(folder / "weights.npz", **arrays)
-        np.savez(folder / "buffer.npz", **self.buffer.state_dict())
-        self.actor.save(folder / "actor.keras")
-        config = {
-            "format": SAVE_FORMAT,
-            "version": SAVE_VERSION,
-            "state_dim": self.state_dim,
-            "action_dim": self.action_dim,
-            "action_high": self.action_high.tolist(),
-            "action_low": self.action_low.tolist(),
-            "hyperparameters": {**self.hyperparameters, "gamma": self.gamma, "tau": self.tau},
-            "noise": self.noise.state(),
-            "buffer_rng": self.buffer.rng.bit_generator.state,
-        }
-        (folder / "config.json").write_text(json.dumps(config, indent=2))
-        return folder
+        return save_agent(self, path)
+
+    @classmethod
+    def load(cls, path: str | os.PathLike) -> DDPGAgent:
+        """Rebuild an agent saved by ``save``; it acts and trains on exactly where it stopped."""
+        return load_agent(cls, path)
+
+    def restore(self, path: str | os.PathLike) -> None:
+        """Load a saved agent's state into this one (same sizes and bounds), e.g. to resume training."""
+        restore_agent(self, path)
 
     def export_actor(self, path: str | os.PathLike) -> Path:
         """Write the actor as a TensorFlow SavedModel, for use outside Python training code.
@@ -364,51 +365,5 @@ class DDPGAgent:
         self.actor.export(str(path), verbose=False)
         return Path(path)
 
-    @classmethod
-    def load(cls, path: str | os.PathLike) -> DDPGAgent:
-        """Rebuild an agent saved by ``save``; it acts and trains on exactly where it stopped."""
-        config = _read_config(Path(path))
-        hyperparameters = dict(config["hyperparameters"])
-        hyperparameters["seed"] = None  # the saved weights and RNG states replace seeding
-        agent = cls(config["state_dim"], config["action_dim"], config["action_high"], config["action_low"],
-                    **hyperparameters)  # fmt: skip
-        agent.hyperparameters["seed"] = config["hyperparameters"].get("seed")
-        agent._restore(Path(path), config)
-        return agent
 
-    def restore(self, path: str | os.PathLike) -> None:
-        """Load a saved agent's state into this one (same sizes and bounds), e.g. to resume training."""
-        self._restore(Path(path), _read_config(Path(path)))
-
-    def _restore(self, folder: Path, config: dict[str, Any]) -> None:
-        saved = (config["state_dim"], config["action_dim"], config["action_low"], config["action_high"])
-        mine = (self.state_dim, self.action_dim, self.action_low.tolist(), self.action_high.tolist())
-        if saved != mine:
-            raise ValueError(f"the agent saved in {folder} has sizes and bounds {saved}, this one {mine}")
-        try:
-            with np.load(folder / "weights.npz") as arrays:
-                for name in self._network_names():
-                    model = getattr(self, name)
-                    model.set_weights([arrays[f"{name}/{i}"] for i in range(len(model.weights))])
-                for name in OPTIMIZERS:
-                    for i, variable in enumerate(getattr(self, name).variables):
-                        variable.assign(arrays[f"{name}/{i}"])
-            with np.load(folder / "buffer.npz") as buffer_state:
-                self.buffer.load_state_dict(dict(buffer_state))
-        except (OSError, KeyError, ValueError, zipfile.BadZipFile) as error:
-            raise ValueError(f"saved agent in {folder} is incomplete or damaged: {error}") from None
-        self.noise.load_state(config["noise"])
-        self.buffer.rng.bit_generator.state = config["buffer_rng"]
-
-
-def _read_config(folder: Path) -> dict[str, Any]:
-    config_path = folder / "config.json"
-    if not config_path.is_file():
-        raise ValueError(f"{folder} is not a saved DDPGAgent: {config_path.name} is missing")
-    try:
-        config = json.loads(config_path.read_text())
-    except json.JSONDecodeError as error:
-        raise ValueError(f"{config_path} is damaged: {error}") from None
-    if config.get("format") != SAVE_FORMAT or config.get("version") != SAVE_VERSION:
-        raise ValueError(f"{config_path} is not a version-{SAVE_VERSION} {SAVE_FORMAT} file")
-    return config
+DDPGAgent.__init__.__signature__ = _signature_with_hyperparameters(DDPGAgent.__init__)  # type: ignore[attr-defined]

@@ -3,31 +3,84 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
+import sys
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
+
+from ddpg_tf.hyperparameters import Hyperparameters, describe, field_choices
+
+PROG = "python -m ddpg_tf"
+
+
+def _count(minimum: int) -> Callable[[str], int]:
+    """An argparse type: an integer of at least ``minimum``, checked when the command line is read."""
+
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
+        if value < minimum:
+            raise argparse.ArgumentTypeError(f"must be at least {minimum}, got {value}")
+        return value
+
+    return parse
+
+
+def _add_hyperparameter_flags(parser: argparse.ArgumentParser) -> None:
+    """One flag per ``Hyperparameters`` field (the seed is the command's own --seed), with its meaning and default."""
+    group = parser.add_argument_group("agent hyperparameters (DDPGAgent keyword arguments)")
+    for field in dataclasses.fields(Hyperparameters):
+        if field.name == "seed":
+            continue
+        default = Hyperparameters.defaults()[field.name]
+        flag = "--" + field.name.replace("_", "-")
+        text = f"{describe(field.name)} (default: {_shown(default)})"
+        if isinstance(default, bool):
+            group.add_argument(flag, action=argparse.BooleanOptionalAction, default=default, help=text)
+        elif isinstance(default, tuple):
+            group.add_argument(flag, type=_count(1), nargs="+", default=list(default), metavar="UNITS", help=text)
+        elif field_choices(field.name):
+            group.add_argument(flag, choices=field_choices(field.name), default=default, help=text)
+        else:
+            group.add_argument(flag, type=type(default), default=default, help=text)
+
+
+def _shown(value: object) -> str:
+    return " ".join(str(v) for v in value) if isinstance(value, tuple) else str(value)
+
+
+def _hyperparameters(args: argparse.Namespace) -> dict:
+    """The DDPGAgent keyword arguments given on the command line, as the dataclass names them."""
+    return {name: getattr(args, name) for name in Hyperparameters.names() if name != "seed"}
 
 
 def _parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="python -m ddpg_tf", description="Train and test DDPG agents.")
+    common = argparse.ArgumentParser(add_help=False)
+    common.add_argument("--debug", action="store_true", help="show the Python traceback of an error")
+    parser = argparse.ArgumentParser(prog=PROG, description="Train and test DDPG agents.", parents=[common])
     commands = parser.add_subparsers(dest="command", required=True)
 
-    train = commands.add_parser("train", help="train an agent, plot its rewards, save it, test it")
+    train = commands.add_parser("train", help="train an agent, plot its rewards, save it, test it", parents=[common])
     train.add_argument("--env", default="Pendulum-v1", help="gymnasium environment id (default: Pendulum-v1)")
-    train.add_argument("--episodes", type=int, default=200, help="training episodes (default: 200)")
-    train.add_argument("--max-steps", type=int, default=None,
+    train.add_argument("--episodes", type=_count(1), default=200, help="training episodes (default: 200)")
+    train.add_argument("--max-steps", type=_count(1), default=None,
                        help="steps per episode at most (default: the environment's time limit, 200 for Pendulum)")
-    train.add_argument("--batch-size", type=int, default=64, help="minibatch size (default: 64)")
-    train.add_argument("--update-every", type=int, default=1,
+    train.add_argument("--batch-size", type=_count(1), default=64, help="minibatch size (default: 64)")
+    train.add_argument("--update-every", type=_count(1), default=1,
                        help="do N gradient steps every N env steps in one call (default: 1, the tutorial's)")
-    train.add_argument("--warmup-steps", type=int, default=0, help="random actions first (default: 0)")
-    train.add_argument("--noise-stddev", type=float, default=0.2, help="exploration noise (default: 0.2)")
+    train.add_argument("--warmup-steps", type=_count(0), default=0, help="random actions first (default: 0)")
     train.add_argument("--seed", type=int, default=None, help="seed for the agent and the environment")
-    train.add_argument("--test-episodes", type=int, default=5, help="noise-free episodes after training")
-    train.add_argument("--checkpoint-every", type=int, default=0,
+    train.add_argument("--test-episodes", type=_count(0), default=5,
+                       help="noise-free episodes after training (default: 5)")
+    train.add_argument("--checkpoint-every", type=_count(0), default=0,
                        help="checkpoint to OUT/checkpoint every N episodes (and on Ctrl-C); 0: off (default)")
-    train.add_argument("--resume", action="store_true", help="continue from OUT/checkpoint")
+    train.add_argument("--resume", action="store_true",
+                       help="continue from OUT/checkpoint if one is there (it says so); if none is, say so and "
+                       "start a new run that checkpoints there")
     train.add_argument("--logdir", type=Path, default=None,
                        help="write TensorBoard logs there (return, losses, mean Q, noise); view with make tensorboard")
     train.add_argument("--out", type=Path, default=Path("runs/pendulum"), help="output folder (default: runs/pendulum)")
@@ -37,29 +90,33 @@ def _parser() -> argparse.ArgumentParser:
                        help="skip the GIF of a noise-free episode written beside the plot")
     train.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
                        help="progress bar on stderr (default: only when stderr is a terminal)")
+    _add_hyperparameter_flags(train)
 
-    sweep = commands.add_parser("sweep", help="vary one hyperparameter at a time over seeds; plot the final returns")
+    sweep = commands.add_parser("sweep", help="vary one hyperparameter at a time over seeds; plot the final returns",
+                                parents=[common])
     sweep.add_argument("--param", dest="params", action="append", type=_sweep_values, required=True,
                        metavar="NAME=V1,V2,...", help="a DDPGAgent hyperparameter and its values (repeatable), "
-                       "e.g. --param actor_lr=0.0001,0.001,0.01 --param tau=0.001,0.005,0.05")
+                       "e.g. --param actor_lr=0.0001,0.001,0.01 --param tau=0.001,0.005,0.05; names: "
+                       + ", ".join(name for name in Hyperparameters.names() if name != "seed"))
     sweep.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2], help="seeds per value (default: 0 1 2)")
     sweep.add_argument("--env", default="Pendulum-v1", help="gymnasium environment id (default: Pendulum-v1)")
     sweep.add_argument("--env-kwargs", type=json.loads, default={})
-    sweep.add_argument("--episodes", type=int, default=40, help="training episodes per trial (default: 40)")
-    sweep.add_argument("--test-episodes", type=int, default=5, help="noise-free episodes per trial (default: 5)")
-    sweep.add_argument("--update-every", type=int, default=50, help="gradient steps per call (default: 50)")
+    sweep.add_argument("--episodes", type=_count(1), default=40, help="training episodes per trial (default: 40)")
+    sweep.add_argument("--test-episodes", type=_count(1), default=5,
+                       help="noise-free episodes per trial (default: 5)")
+    sweep.add_argument("--update-every", type=_count(1), default=50, help="gradient steps per call (default: 50)")
     sweep.add_argument("--engine", choices=["local", "ray"], default="local",
                        help="local: trial after trial here; ray: Ray Tune (pip install -r requirements-ray.txt)")
     sweep.add_argument("--address", default=None,
                        help="Ray cluster to join, e.g. auto or ray://head:10001 (default: start Ray here)")
-    sweep.add_argument("--cpus-per-trial", type=int, default=1, help="cores Ray gives each trial (default: 1)")
+    sweep.add_argument("--cpus-per-trial", type=_count(1), default=1, help="cores Ray gives each trial (default: 1)")
     sweep.add_argument("--out", type=Path, default=Path("runs/sweep"), help="output folder (default: runs/sweep)")
 
-    test = commands.add_parser("test", help="run noise-free episodes with a saved agent")
+    test = commands.add_parser("test", help="run noise-free episodes with a saved agent", parents=[common])
     test.add_argument("agent", type=Path, help="folder written by DDPGAgent.save (e.g. runs/pendulum/agent)")
     test.add_argument("--env", default="Pendulum-v1", help="gymnasium environment id")
-    test.add_argument("--episodes", type=int, default=5)
-    test.add_argument("--max-steps", type=int, default=None, help="default: the environment's time limit")
+    test.add_argument("--episodes", type=_count(1), default=5, help="test episodes (default: 5)")
+    test.add_argument("--max-steps", type=_count(1), default=None, help="default: the environment's time limit")
     test.add_argument("--seed", type=int, default=None)
     test.add_argument("--env-kwargs", type=json.loads, default={})
     return parser  # fmt: skip
@@ -83,8 +140,16 @@ def _sweep_values(text: str) -> tuple[str, list]:
 def _checkpointing(args: argparse.Namespace) -> dict:
     if not (args.checkpoint_every or args.resume):
         return {}
-    return {"checkpoint_dir": args.out / "checkpoint", "checkpoint_every": args.checkpoint_every or 10,
-            "resume": args.resume}  # fmt: skip
+    folder = args.out / "checkpoint"
+    resume = args.resume
+    if resume and not _has_checkpoint(folder):
+        print(f"--resume: no checkpoint in {folder}, so this is a new run (it checkpoints there)", flush=True)
+        resume = False
+    return {"checkpoint_dir": folder, "checkpoint_every": args.checkpoint_every or 10, "resume": resume}
+
+
+def _has_checkpoint(folder: Path) -> bool:
+    return (folder / "latest").exists() or any(folder.glob(".old-*"))
 
 
 def _run_train(args: argparse.Namespace) -> None:
@@ -93,10 +158,11 @@ def _run_train(args: argparse.Namespace) -> None:
     from ddpg_tf import DDPGAgent, plot_rewards, test_agent, train
     from ddpg_tf.training import episode_limit
 
-    args.out.mkdir(parents=True, exist_ok=True)
     env = gym.make(args.env, **args.env_kwargs)
     args.max_steps = episode_limit(env, args.max_steps)
-    agent = DDPGAgent.from_env(env, noise_stddev=args.noise_stddev, seed=args.seed)
+    hyperparameters = _hyperparameters(args)
+    agent = DDPGAgent.from_env(env, seed=args.seed, **hyperparameters)
+    args.out.mkdir(parents=True, exist_ok=True)
     print(f"Training DDPG on {args.env} for {args.episodes} episodes (seed {args.seed})", flush=True)
     start = time.perf_counter()
     history = train(agent, env, args.episodes, args.max_steps, args.batch_size, seed=args.seed,
@@ -114,7 +180,7 @@ def _run_train(args: argparse.Namespace) -> None:
     summary = {
         "env": args.env, "env_kwargs": args.env_kwargs, "episodes": args.episodes, "max_steps": args.max_steps,
         "batch_size": args.batch_size, "update_every": args.update_every, "warmup_steps": args.warmup_steps,
-        "noise_stddev": args.noise_stddev, "seed": args.seed, "train_seconds": train_seconds,
+        "hyperparameters": agent.hyperparameters, "seed": args.seed, "train_seconds": train_seconds,
         "train_rewards": history, "test_rewards": test_rewards,
     }  # fmt: skip
     (args.out / "results.json").write_text(json.dumps(summary, indent=2) + "\n")
@@ -174,11 +240,35 @@ def _run_sweep(args: argparse.Namespace) -> None:
     print(f"Records: {args.out / 'sweep.json'}; plot: {args.out / 'sweep.png'}")
 
 
+COMMANDS = {"train": _run_train, "sweep": _run_sweep, "test": _run_test}
+
+
 def main(argv: Sequence[str] | None = None) -> None:
+    """Run one command; a bad input ends it with one line ``python -m ddpg_tf: error: ...`` and exit status 1.
+
+    ``--debug`` shows the traceback instead. Bad arguments end it as argparse does (status 2).
+    """
     args = _parser().parse_args(argv)
-    if args.command == "train":
-        _run_train(args)
-    elif args.command == "sweep":
-        _run_sweep(args)
-    else:
-        _run_test(args)
+    try:
+        COMMANDS[args.command](args)
+    except KeyboardInterrupt:
+        print(f"{PROG}: interrupted", file=sys.stderr)
+        raise SystemExit(130) from None
+    except Exception as error:  # noqa: BLE001 - the user gets the message; --debug gives the traceback
+        if args.debug:
+            raise
+        print(f"{PROG}: error: {_message(error)}", file=sys.stderr)
+        raise SystemExit(1) from None
+
+
+def _message(error: Exception) -> str:
+    """One line saying what went wrong, in the words of the library that found it."""
+    text = " ".join(str(error).split()) or type(error).__name__
+    try:
+        import gymnasium
+
+        if isinstance(error, gymnasium.error.Error):
+            return f"{text} (gymnasium.make could not make that environment)"
+    except ImportError:
+        pass
+    return text

@@ -16,17 +16,25 @@ import tensorflow as tf
 from ddpg_tf.checks import action_bounds
 
 
-def _hidden_stack(units: Sequence[int], layer_norm: bool, prefix: str) -> list[keras.layers.Layer]:
-    """Dense + ReLU layers; with ``layer_norm`` the normalisation sits between the two."""
-    stack: list[keras.layers.Layer] = []
+def _hidden_stack(units: Sequence[int], layer_norm: bool, prefix: str) -> list[list[keras.layers.Layer]]:
+    """One block of layers per hidden width: Dense + ReLU, with layer norm between the two if asked."""
+    blocks: list[list[keras.layers.Layer]] = []
     for i, width in enumerate(units):
         if layer_norm:
-            stack.append(keras.layers.Dense(width, name=f"{prefix}_dense_{i}"))
-            stack.append(keras.layers.LayerNormalization(name=f"{prefix}_norm_{i}"))
-            stack.append(keras.layers.Activation("relu", name=f"{prefix}_relu_{i}"))
+            blocks.append([
+                keras.layers.Dense(width, name=f"{prefix}_dense_{i}"),
+                keras.layers.LayerNormalization(name=f"{prefix}_norm_{i}"),
+                keras.layers.Activation("relu", name=f"{prefix}_relu_{i}"),
+            ])  # fmt: skip
         else:
-            stack.append(keras.layers.Dense(width, activation="relu", name=f"{prefix}_dense_{i}"))
-    return stack
+            blocks.append([keras.layers.Dense(width, activation="relu", name=f"{prefix}_dense_{i}")])
+    return blocks
+
+
+def _run(layers: Sequence[keras.layers.Layer], x: tf.Tensor) -> tf.Tensor:
+    for layer in layers:
+        x = layer(x)
+    return x
 
 
 @keras.saving.register_keras_serializable(package="ddpg_tf")
@@ -52,16 +60,18 @@ class Actor(keras.Model):
         self.action_low, self.action_high = action_bounds(self.action_dim, action_high, action_low)
         self.hidden_units = tuple(int(u) for u in hidden_units)
         self.layer_norm = bool(layer_norm)
-        self.hidden = _hidden_stack(self.hidden_units, self.layer_norm, "actor")
+        self.blocks = _hidden_stack(self.hidden_units, self.layer_norm, "actor")
         self.output_layer = keras.layers.Dense(self.action_dim, activation="tanh", name="actor_out")
         self._scale = tf.constant((self.action_high - self.action_low) / 2.0)
         self._offset = tf.constant((self.action_high + self.action_low) / 2.0)
 
+    @property
+    def hidden(self) -> list[keras.layers.Layer]:
+        """The hidden layers in order, blocks flattened (what parameter noise perturbs)."""
+        return [layer for block in self.blocks for layer in block]
+
     def call(self, states: tf.Tensor) -> tf.Tensor:
-        x = states
-        for layer in self.hidden:
-            x = layer(x)
-        return self._offset + self._scale * self.output_layer(x)
+        return self._offset + self._scale * self.output_layer(_run(self.hidden, states))
 
     def numpy_forward(self) -> Callable[[np.ndarray], np.ndarray]:
         """This actor's forward pass in plain numpy, frozen at the current weights.
@@ -70,15 +80,9 @@ class Actor(keras.Model):
         in numpy about 10 microseconds. Between two updates the weights do not move,
         so ``train`` acts through such a snapshot when it updates every N > 1 steps.
         """
-        steps: list[tuple[str, list[np.ndarray], float]] = []
-        for layer in self.hidden:
-            if isinstance(layer, keras.layers.Dense):
-                kind = "dense_relu" if layer.activation is keras.activations.relu else "dense"
-                steps.append((kind, layer.get_weights(), 0.0))
-            elif isinstance(layer, keras.layers.LayerNormalization):
-                steps.append(("norm", layer.get_weights(), float(layer.epsilon)))
-            else:
-                steps.append(("relu", [], 0.0))
+        steps = [_numpy_step(layer) for layer in self.hidden]
+        if self.output_layer.activation is not keras.activations.tanh:
+            raise TypeError(f"numpy_forward mirrors a tanh output layer, got {self.output_layer.activation}")
         kernel, bias = self.output_layer.get_weights()
         scale, offset = self._scale.numpy(), self._offset.numpy()
 
@@ -112,6 +116,26 @@ class Actor(keras.Model):
         return config
 
 
+def _numpy_step(layer: keras.layers.Layer) -> tuple[str, list[np.ndarray], float]:
+    """How ``numpy_forward`` mirrors one hidden layer; anything it cannot mirror exactly is refused."""
+    if isinstance(layer, keras.layers.Dense):
+        if layer.activation is keras.activations.relu:
+            return "dense_relu", layer.get_weights(), 0.0
+        if layer.activation is keras.activations.linear:
+            return "dense", layer.get_weights(), 0.0
+        raise TypeError(f"numpy_forward cannot mirror layer {layer.name!r}: activation {layer.activation.__name__}")
+    if isinstance(layer, keras.layers.LayerNormalization):
+        axes = [layer.axis] if isinstance(layer.axis, int) else list(layer.axis)
+        plain = layer.center and layer.scale and not getattr(layer, "rms_scaling", False)
+        if not (plain and axes in ([-1], [1])):  # the feature axis of (batch, features)
+            raise TypeError(f"numpy_forward mirrors layer norm over the feature axis with centre and scale, "
+                            f"got {layer.name!r} (axis {layer.axis})")  # fmt: skip
+        return "norm", layer.get_weights(), float(layer.epsilon)
+    if isinstance(layer, keras.layers.Activation) and layer.activation is keras.activations.relu:
+        return "relu", [], 0.0
+    raise TypeError(f"numpy_forward cannot mirror layer {layer.name!r} ({type(layer).__name__})")
+
+
 @keras.saving.register_keras_serializable(package="ddpg_tf")
 class Critic(keras.Model):
     """Action-value function Q(state, action), called as ``critic(states, actions)``.
@@ -125,20 +149,15 @@ class Critic(keras.Model):
             raise ValueError("the critic needs at least one hidden layer before the action joins")
         self.hidden_units = tuple(int(u) for u in hidden_units)
         self.layer_norm = bool(layer_norm)
-        stack = _hidden_stack(self.hidden_units, self.layer_norm, "critic")
-        per_layer = 3 if self.layer_norm else 1
-        self.state_layers = stack[:per_layer]
-        self.joint_layers = stack[per_layer:]
+        first, *rest = _hidden_stack(self.hidden_units, self.layer_norm, "critic")
+        self.state_layers = first  # the state alone
+        self.joint_layers = [layer for block in rest for layer in block]  # state features and action together
         self.output_layer = keras.layers.Dense(1, name="critic_out")
 
     def call(self, states: tf.Tensor, actions: tf.Tensor) -> tf.Tensor:
-        x = states
-        for layer in self.state_layers:
-            x = layer(x)
+        x = _run(self.state_layers, states)
         x = tf.concat([x, tf.cast(actions, x.dtype)], axis=-1)
-        for layer in self.joint_layers:
-            x = layer(x)
-        return self.output_layer(x)
+        return self.output_layer(_run(self.joint_layers, x))
 
     def get_config(self) -> dict[str, Any]:
         config = super().get_config()

@@ -1,22 +1,42 @@
-"""Exploration noise added to the deterministic actor's action.
+"""Exploration for the deterministic actor: noise on its actions, or on its weights.
 
 The tutorial adds ``N(0, 0.2)`` on every step and never changes it, although its
-text says the noise is usually reduced as training goes on. Both processes here
-keep the tutorial's default (constant scale) and take an optional per-episode
-decay towards a floor.
+text says the noise is usually reduced as training goes on. Every kind here keeps
+the tutorial's default (constant scale) and takes an optional per-episode decay
+towards a floor.
+
+The agent talks to each kind through the same four calls: ``acting_actor`` (which
+network picks the noisy action), ``add_to`` (what is added to that action),
+``end_episode`` (decay, reset, and for parameter noise adaptation and a new
+perturbation) and ``state``/``load_state`` (for saving).
 """
 
 from __future__ import annotations
 
-from typing import Any
+from collections.abc import Callable
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ddpg_tf.seeding import SeedLike, make_generator
 
-class GaussianNoise:
-    """Independent ``N(0, stddev)`` per action dimension, in the action's own units."""
+if TYPE_CHECKING:
+    import keras
 
-    kind = "gaussian"
+StateSampler = Callable[[], np.ndarray]
+
+
+class Exploration:
+    """What every kind of exploration shares: a scale in action units, its decay, a generator.
+
+    :param action_dim: number of action dimensions.
+    :param stddev: the scale, in the action's own units.
+    :param decay: the scale is multiplied by this after every episode (1: constant).
+    :param min_stddev: the floor the decaying scale never goes below.
+    :param seed: seed of the generator (``None``: from numpy's global generator).
+    """
+
+    kind = "none"
 
     def __init__(
         self,
@@ -24,7 +44,7 @@ class GaussianNoise:
         stddev: float = 0.2,
         decay: float = 1.0,
         min_stddev: float = 0.0,
-        seed: int | np.random.Generator | None = None,
+        seed: SeedLike = None,
     ) -> None:
         if stddev < 0 or min_stddev < 0:
             raise ValueError(f"noise standard deviations must be >= 0, got {stddev} and {min_stddev}")
@@ -34,17 +54,27 @@ class GaussianNoise:
         self.stddev = float(stddev)
         self.decay = float(decay)
         self.min_stddev = float(min_stddev)
-        self.rng = np.random.default_rng(seed)
+        self.rng = make_generator(seed)
 
-    def sample(self) -> np.ndarray:
-        return self.rng.normal(0.0, self.stddev, size=self.action_dim).astype(np.float32)
+    def acting_actor(self, actor: keras.Model) -> keras.Model:
+        """The network whose output is the exploring action (the actor itself for action noise)."""
+        return actor
+
+    def add_to(self, action: np.ndarray) -> np.ndarray:
+        """The exploring action, before clipping to the bounds."""
+        return action
 
     def reset(self) -> None:
-        """Start of an episode: Gaussian noise has no memory, so nothing to clear."""
+        """Start of an episode: clear any memory of the last one."""
 
-    def end_episode(self) -> None:
-        """Shrink the scale by ``decay``, never below ``min_stddev``."""
+    def end_episode(self, sample_states: StateSampler | None = None) -> None:
+        """After an episode: shrink the scale by ``decay`` (never below ``min_stddev``), then reset.
+
+        :param sample_states: draws replayed states, for kinds that adapt to them
+            (``None`` while the buffer holds too few).
+        """
         self.stddev = max(self.min_stddev, self.stddev * self.decay)
+        self.reset()
 
     def state(self) -> dict[str, Any]:
         return {"stddev": self.stddev, "rng": self.rng.bit_generator.state}
@@ -54,16 +84,38 @@ class GaussianNoise:
         self.rng.bit_generator.state = state["rng"]
 
 
+class GaussianNoise(Exploration):
+    """Independent ``N(0, stddev)`` per action dimension and step, in the action's own units.
+
+    Parameters as for ``Exploration``.
+    """
+
+    kind = "gaussian"
+
+    def sample(self) -> np.ndarray:
+        """One draw of the noise, shape ``(action_dim,)``."""
+        return self.rng.normal(0.0, self.stddev, size=self.action_dim).astype(np.float32)
+
+    def add_to(self, action: np.ndarray) -> np.ndarray:
+        return action + self.sample()
+
+
 class OrnsteinUhlenbeckNoise(GaussianNoise):
     """Temporally correlated noise, as in the DDPG paper (theta 0.15, dt 1e-2).
 
     Consecutive samples drift together, which helps on tasks where a push has to be
     held for many steps (MountainCarContinuous) and matters little on Pendulum.
+
+    :param theta: pull back towards 0 per unit of time.
+    :param dt: time step of the process.
+    Other parameters as for ``Exploration``.
     """
 
     kind = "ou"
 
-    def __init__(self, action_dim: int, stddev: float = 0.2, theta: float = 0.15, dt: float = 1e-2, **kwargs: Any):
+    def __init__(
+        self, action_dim: int, stddev: float = 0.2, theta: float = 0.15, dt: float = 1e-2, **kwargs: Any
+    ) -> None:
         super().__init__(action_dim, stddev, **kwargs)
         self.theta = float(theta)
         self.dt = float(dt)
@@ -87,7 +139,7 @@ class OrnsteinUhlenbeckNoise(GaussianNoise):
         self.value = np.asarray(state["value"], dtype=np.float32)
 
 
-class ParameterNoise(GaussianNoise):
+class ParameterNoise(Exploration):
     """Adaptive parameter-space noise (Plappert et al. 2017): explore with a perturbed actor.
 
     Instead of adding noise to each action, the agent acts with a copy of the actor
@@ -97,6 +149,13 @@ class ParameterNoise(GaussianNoise):
     ``sqrt(mean((actor(s) - perturbed(s))^2))`` on replayed states is compared with
     the target ``stddev`` (the same knob as Gaussian action noise), and
     ``param_stddev`` is divided or multiplied by ``adoption``.
+
+    The perturbed actor belongs to this object: ``bind(actor, make_actor)`` creates it,
+    and ``end_episode`` adapts the scale and draws a new perturbation.
+
+    :param initial_param_stddev: the first weight-noise scale.
+    :param adoption: factor by which ``param_stddev`` moves after each episode (> 1).
+    Other parameters as for ``Exploration`` (``stddev`` is the target distance).
     """
 
     kind = "parameter"
@@ -109,9 +168,50 @@ class ParameterNoise(GaussianNoise):
         self.param_stddev = float(initial_param_stddev)
         self.adoption = float(adoption)
         self.last_distance: float | None = None
+        self.actor: keras.Model | None = None
+        self.perturbed_actor: keras.Model | None = None
 
-    def sample(self) -> np.ndarray:
-        raise TypeError("parameter noise perturbs the actor's weights; it has no per-action sample")
+    def bind(self, actor: keras.Model, make_actor: Callable[[], keras.Model]) -> None:
+        """Explore around ``actor``: build its perturbed twin with ``make_actor()`` and perturb it."""
+        self.actor = actor
+        self.perturbed_actor = make_actor()
+        self.perturb_actor()
+
+    def acting_actor(self, actor: keras.Model) -> keras.Model:
+        if self.perturbed_actor is None:
+            raise ValueError("parameter noise is not bound to an actor yet: call bind(actor, make_actor)")
+        return self.perturbed_actor
+
+    def end_episode(self, sample_states: StateSampler | None = None) -> None:
+        """Decay the target distance, adapt the weight scale on replayed states, draw a new perturbation."""
+        super().end_episode()
+        if self.perturbed_actor is None:
+            return
+        if sample_states is not None:
+            self.adapt(self.distance(sample_states()))
+        self.perturb_actor()
+
+    def distance(self, states: np.ndarray) -> float:
+        """RMS difference between the actor's and the perturbed actor's actions on ``states``."""
+        if self.actor is None or self.perturbed_actor is None:
+            raise ValueError("parameter noise is not bound to an actor yet: call bind(actor, make_actor)")
+        import tensorflow as tf
+
+        states = tf.constant(states)
+        difference = self.actor(states) - self.perturbed_actor(states)
+        return float(tf.sqrt(tf.reduce_mean(tf.square(difference))))
+
+    def perturb_actor(self) -> None:
+        """Copy the actor into the perturbed actor with noise on its Dense layers (not on layer norm)."""
+        import keras
+
+        source_layers = [*self.actor.hidden, self.actor.output_layer]
+        target_layers = [*self.perturbed_actor.hidden, self.perturbed_actor.output_layer]
+        for source, target in zip(source_layers, target_layers, strict=True):
+            weights = source.get_weights()
+            if isinstance(source, keras.layers.Dense):
+                weights = self.perturb(weights)
+            target.set_weights(weights)
 
     def adapt(self, distance: float) -> None:
         """Move ``param_stddev`` so that the action-space distance approaches ``stddev``."""
@@ -133,4 +233,6 @@ class ParameterNoise(GaussianNoise):
         self.param_stddev = float(state["param_stddev"])
 
 
-NOISE_TYPES = {cls.kind: cls for cls in (GaussianNoise, OrnsteinUhlenbeckNoise, ParameterNoise)}
+NOISE_TYPES: dict[str, type[Exploration]] = {
+    cls.kind: cls for cls in (GaussianNoise, OrnsteinUhlenbeckNoise, ParameterNoise)
+}

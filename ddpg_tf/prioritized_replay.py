@@ -12,7 +12,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ddpg_tf.replay_buffer import ReplayBuffer
+from ddpg_tf.replay_buffer import Batch, ReplayBuffer, UpdateBatches
+from ddpg_tf.seeding import SeedLike
 
 
 class SumTree:
@@ -64,14 +65,28 @@ class SumTree:
 
 
 class PrioritizedReplayBuffer(ReplayBuffer):
-    """A ``ReplayBuffer`` that samples by priority and returns importance weights."""
+    """A ``ReplayBuffer`` that samples by priority and returns importance weights.
+
+    ``sample`` follows the priorities (the tutorial's five-array unpacking still works;
+    the weights and indices ride along as ``batch.weights`` and ``batch.indices``);
+    ``uniform_sample`` ignores them, for diagnostics.
+
+    :param capacity: transitions held at most.
+    :param state_dim: length of a state vector (``None``: taken from the first ``add``).
+    :param action_dim: length of an action vector (``None``: taken from the first ``add``).
+    :param seed: seed of the sampling generator (``None``: from numpy's global generator).
+    :param alpha: how strongly priorities skew sampling: 0 is uniform, 1 fully proportional.
+    :param beta: initial importance-weight exponent, annealed linearly to 1.
+    :param beta_steps: sampled batches over which ``beta`` reaches 1.
+    :param epsilon: added to ``|TD error|`` so that no transition's priority is zero.
+    """
 
     def __init__(
         self,
         capacity: int = 100000,
         state_dim: int | None = None,
         action_dim: int | None = None,
-        seed: int | None = None,
+        seed: SeedLike = None,
         alpha: float = 0.6,
         beta: float = 0.4,
         beta_steps: int = 100000,
@@ -96,7 +111,9 @@ class PrioritizedReplayBuffer(ReplayBuffer):
         super().add(state, action, reward, next_state, done)
         self.tree.update([slot], [self.max_priority**self.alpha])
 
-    def sample_prioritized(self, num_batches: int, batch_size: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def sample_prioritized(
+        self, num_batches: int, batch_size: int, rng: np.random.Generator | None = None
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Packed rows ``(n, b, width)``, importance weights ``(n, b, 1)`` and buffer indices ``(n, b)``.
 
         Each batch is stratified: ``[0, total)`` is cut into ``b`` equal segments and
@@ -105,7 +122,7 @@ class PrioritizedReplayBuffer(ReplayBuffer):
         self._check_batch_size(batch_size)
         total = self.tree.total
         segments = total / batch_size
-        offsets = self.rng.random((int(num_batches), int(batch_size)))
+        offsets = (self.rng if rng is None else rng).random((int(num_batches), int(batch_size)))
         values = (np.arange(batch_size) + offsets) * segments
         indices = self.tree.find(values.ravel()).reshape(values.shape)
         indices = np.minimum(indices, self._size - 1)  # float round-off at the very end
@@ -116,6 +133,24 @@ class PrioritizedReplayBuffer(ReplayBuffer):
         weights = (self._size * probabilities) ** (-beta) / (self._size * min_probability) ** (-beta)
         self.samples_drawn += int(num_batches)
         return self._data[indices], weights[..., None].astype(np.float32), indices
+
+    def sample(self, batch_size: int, rng: np.random.Generator | None = None) -> Batch:
+        """A batch drawn by priority, with ``.weights`` ``(batch, 1)`` and ``.indices`` ``(batch,)``.
+
+        Counts towards the ``beta`` schedule like the agent's own draws. After a
+        gradient step on it, pass ``batch.indices`` and the TD errors to
+        ``update_priorities``. ``rng`` draws from another generator than the buffer's.
+        """
+        rows, weights, indices = self.sample_prioritized(1, batch_size, rng)
+        return Batch(self.split(rows[0]), weights[0], indices[0])
+
+    def sample_for_update(self, num_batches: int, batch_size: int) -> UpdateBatches:
+        """Prioritized batches with their importance weights, and indices for ``update_priorities``.
+
+        All ``num_batches`` are drawn before the compiled call, so within one call the
+        priorities lag by up to ``num_batches - 1`` steps; with one step per call they never lag.
+        """
+        return UpdateBatches(*self.sample_prioritized(num_batches, batch_size))
 
     def update_priorities(self, indices: np.ndarray, td_errors: np.ndarray) -> None:
         """Priorities from the latest TD errors: ``(|delta| + epsilon) ** alpha``."""

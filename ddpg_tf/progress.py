@@ -8,7 +8,6 @@ only where something redraws it: a terminal or a Jupyter front end.
 
 from __future__ import annotations
 
-import os
 import sys
 from collections.abc import Sequence
 
@@ -16,9 +15,7 @@ import numpy as np
 
 
 def progress_bar_wanted() -> bool:
-    """True on a terminal or in a Jupyter kernel, unless ``DDPG_QUICK=1`` (the tests)."""
-    if os.environ.get("DDPG_QUICK", "") == "1":
-        return False
+    """True on a terminal or in a Jupyter kernel: where something redraws the bar in place."""
     in_kernel = "ipykernel" in sys.modules
     return in_kernel or (hasattr(sys.stderr, "isatty") and sys.stderr.isatty())
 

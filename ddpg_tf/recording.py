@@ -10,22 +10,28 @@ import imageio.v2 as imageio
 import numpy as np
 
 from ddpg_tf.agent import DDPGAgent
+from ddpg_tf.training import episode_limit
 
 
 def record_episode(
     agent: DDPGAgent,
     env: Any,
     path: str | os.PathLike,
-    max_steps: int = 200,
+    max_steps: int | None = None,
     seed: int | None = None,
     fps: int = 30,
     every: int = 1,
 ) -> float:
     """Play one noise-free episode, save its frames to the GIF ``path``, return its total reward.
 
-    ``env`` must be made with ``render_mode="rgb_array"``; ``every=2`` keeps every
-    second frame (a smaller file; the GIF then plays at ``fps / every`` frames of
-    simulated time per second of real time, i.e. at the original speed).
+    :param agent: the agent that acts (without noise).
+    :param env: an environment made with ``render_mode="rgb_array"``.
+    :param path: the GIF file to write.
+    :param max_steps: steps at most; ``None`` means the environment's time limit.
+    :param seed: seed of the episode's reset.
+    :param fps: frames per second of the simulation, as the GIF plays them.
+    :param every: keep every ``every``-th frame (a smaller file; the GIF then shows
+        ``fps / every`` frames per second, so it still plays at the original speed).
     """
     if getattr(env, "render_mode", None) != "rgb_array":
         raise ValueError(
@@ -34,6 +40,7 @@ def record_episode(
         )
     if every < 1 or fps < 1:
         raise ValueError(f"need every >= 1 and fps >= 1, got every={every}, fps={fps}")
+    max_steps = episode_limit(env, max_steps)
     state, _ = env.reset(seed=seed)
     frames = [env.render()]
     total = 0.0

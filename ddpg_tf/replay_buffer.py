@@ -10,14 +10,44 @@ its compiled update as one tensor (each extra argument costs a compiled call tim
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
 from ddpg_tf.checks import as_finite_scalar, as_vector
+from ddpg_tf.seeding import SeedLike, make_generator
 
-Batch = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]
 FIELDS = ("states", "actions", "rewards", "next_states", "dones")
+
+
+class Batch(tuple):
+    """``(states, actions, rewards, next_states, dones)``, unpacked as in the tutorial.
+
+    A prioritized buffer's batch also carries ``weights`` (importance weights, shape
+    ``(batch, 1)``) and ``indices`` (the rows drawn, for ``update_priorities``) as
+    attributes, so ``states, actions, rewards, next_states, dones = buffer.sample(64)``
+    works for either buffer. A uniform buffer's batch has ``None`` for both.
+    """
+
+    weights: np.ndarray | None
+    indices: np.ndarray | None
+
+    def __new__(cls, fields: tuple, weights: np.ndarray | None = None, indices: np.ndarray | None = None) -> Batch:
+        batch = super().__new__(cls, fields)
+        batch.weights, batch.indices = weights, indices
+        return batch
+
+
+class UpdateBatches(NamedTuple):
+    """What one compiled learning call consumes: packed rows ``(n, batch, width)``.
+
+    ``weights`` (``(n, batch, 1)``) and ``indices`` (``(n, batch)``) are set by a buffer
+    that wants the update weighted and its TD errors back (prioritized replay).
+    """
+
+    rows: np.ndarray
+    weights: np.ndarray | None = None
+    indices: np.ndarray | None = None
 
 
 class ReplayBuffer:
@@ -26,6 +56,13 @@ class ReplayBuffer:
     ``state_dim`` and ``action_dim`` may be left out, as in the tutorial's
     ``ReplayBuffer(capacity)``: the arrays are then allocated on the first ``add``
     from the shapes of that transition, and later transitions must match them.
+
+    :param capacity: transitions held at most; the oldest are overwritten after that.
+    :param state_dim: length of a state vector (``None``: taken from the first ``add``).
+    :param action_dim: length of an action vector (``None``: taken from the first ``add``).
+    :param seed: seed of the sampling generator (an int, a SeedSequence or a Generator);
+        ``None`` seeds it from numpy's global generator, so ``np.random.seed`` or
+        ``keras.utils.set_random_seed`` make the sampling repeat.
     """
 
     def __init__(
@@ -33,14 +70,14 @@ class ReplayBuffer:
         capacity: int = 100000,
         state_dim: int | None = None,
         action_dim: int | None = None,
-        seed: int | None = None,
+        seed: SeedLike = None,
     ) -> None:
         if int(capacity) < 1:
             raise ValueError(f"capacity must be a positive integer, got {capacity}")
         self.capacity = int(capacity)
         self.state_dim = state_dim
         self.action_dim = action_dim
-        self.rng = np.random.default_rng(seed)
+        self.rng = make_generator(seed)
         self._data: np.ndarray | None = None
         self.columns: dict[str, slice] = {}
         self._next = 0  # slot the next transition is written to
@@ -73,22 +110,39 @@ class ReplayBuffer:
         self._size = min(self._size + 1, self.capacity)
 
     def sample(self, batch_size: int, rng: np.random.Generator | None = None) -> Batch:
-        """Uniformly sampled ``(states, actions, rewards, next_states, dones)``.
+        """A batch drawn the way this buffer trains: ``(states, actions, rewards, next_states, dones)``.
 
-        Indices are drawn with replacement, as Stable-Baselines3 does; rewards and
-        dones come back shaped ``(batch_size, 1)`` to line up with the critic's output.
-        ``rng`` draws from another generator than the buffer's own (e.g. for
-        diagnostics that must not change which batches training sees).
+        Here uniformly, with replacement, as Stable-Baselines3 does; rewards and dones
+        come back shaped ``(batch_size, 1)`` to line up with the critic's output.
+
+        :param batch_size: transitions in the batch (at most ``size()``).
+        :param rng: draw from this generator instead of the buffer's own, e.g. for
+            diagnostics that must not change which batches training sees.
         """
-        return self.split(self._data[self._indices(batch_size, (int(batch_size),), rng)])
+        return self.uniform_sample(batch_size, rng)
+
+    def uniform_sample(self, batch_size: int, rng: np.random.Generator | None = None) -> Batch:
+        """A uniformly drawn batch whatever the buffer's own sampling (for diagnostics and probes)."""
+        return Batch(self.split(self._data[self._indices(batch_size, (int(batch_size),), rng)]))
 
     def sample_packed(self, num_batches: int, batch_size: int) -> np.ndarray:
-        """``num_batches`` batches of packed rows, shape ``(num_batches, batch_size, width)``."""
+        """``num_batches`` uniform batches of packed rows, shape ``(num_batches, batch_size, width)``."""
         return self._data[self._indices(batch_size, (int(num_batches), int(batch_size)))]
 
-    def split(self, packed: np.ndarray) -> Batch:
+    def sample_for_update(self, num_batches: int, batch_size: int) -> UpdateBatches:
+        """The batches for ``num_batches`` gradient steps, drawn the way this buffer trains."""
+        return UpdateBatches(self.sample_packed(num_batches, batch_size))
+
+    def split(self, packed: np.ndarray) -> tuple:
         """Cut packed rows (numpy or TF, any leading axes) into the five named fields."""
-        return tuple(packed[..., self.columns[name]] for name in FIELDS)  # type: ignore[return-value]
+        return tuple(packed[..., self.columns[name]] for name in FIELDS)
+
+    @property
+    def row_width(self) -> int:
+        """Floats per packed transition: ``2 * state_dim + action_dim + 2``."""
+        if self.state_dim is None or self.action_dim is None:
+            raise ValueError("the buffer's sizes are not known yet: give state_dim and action_dim, or add a transition")
+        return 2 * int(self.state_dim) + int(self.action_dim) + 2
 
     def _indices(self, batch_size: int, shape: tuple[int, ...], rng: np.random.Generator | None = None) -> np.ndarray:
         self._check_batch_size(batch_size)

@@ -9,27 +9,30 @@ Ray Tune, locally or on a cluster. Both return the same records.
 
 from __future__ import annotations
 
-import math
-import time
 from collections.abc import Iterable, Mapping, Sequence
 from typing import Any
 
 import numpy as np
 from matplotlib.figure import Figure
 
+from ddpg_tf.evaluation import train_and_test
+from ddpg_tf.hyperparameters import Hyperparameters
+
 Record = dict[str, Any]
 
 
 def sweep_trials(values: Mapping[str, Sequence[Any]], seeds: Iterable[int]) -> list[Record]:
-    """Every (hyperparameter, value, seed) of a one-at-a-time sweep, in run order."""
+    """Every (hyperparameter, value, seed) of a one-at-a-time sweep, in run order.
+
+    :param values: hyperparameter name -> the values to try (names: ``Hyperparameters.names()``).
+    :param seeds: each value runs once per seed.
+    """
     if not values:
         raise ValueError("values is empty: give at least one hyperparameter and its values")
     seeds = list(seeds)
     if not seeds:
         raise ValueError("seeds is empty: give at least one seed")
-    from ddpg_tf.agent import DDPGAgent
-
-    known = DDPGAgent.__init__.__kwdefaults__ or {}
+    known = set(Hyperparameters.names()) - {"seed"}  # the seed is the sweep's own axis
     trials = []
     for name, options in values.items():
         if name not in known:
@@ -38,6 +41,23 @@ def sweep_trials(values: Mapping[str, Sequence[Any]], seeds: Iterable[int]) -> l
             raise ValueError(f"no values given for {name!r}")
         trials += [{"parameter": name, "value": value, "seed": seed} for value in options for seed in seeds]
     return trials
+
+
+def setting_key(trial: Record) -> tuple[str, str]:
+    """What a trial really runs: its changed hyperparameter (none if set to the default) and seed.
+
+    A one-at-a-time sweep tries every hyperparameter's default once per hyperparameter;
+    trials with the same key give the same result, so each key needs to run only once.
+    """
+    default = Hyperparameters.defaults()[trial["parameter"]]
+    changed = {} if _is_default(trial["value"], default) else {trial["parameter"]: trial["value"]}
+    return repr(sorted(changed.items())), repr(trial["seed"])
+
+
+def _is_default(value: Any, default: Any) -> bool:
+    if isinstance(default, tuple):
+        return isinstance(value, list | tuple) and tuple(value) == default
+    return type(value) is type(default) and value == default  # True is not 1, 1 is not 1.0
 
 
 def evaluate_config(
@@ -51,29 +71,16 @@ def evaluate_config(
     update_every: int = 50,
     batch_size: int = 64,
 ) -> Record:
-    """Train a fresh agent with these DDPGAgent arguments, then test it without noise.
+    """One sweep trial: ``ddpg_tf.evaluation.train_and_test`` with these DDPGAgent arguments.
 
     The final return is the mean of ``test_episodes`` noise-free episodes on environment
     seeds the run never trained on (10_000 + seed onwards), so exploration noise does
-    not blur the comparison.
+    not blur the comparison. Returns the record fields a sweep keeps.
     """
-    import gymnasium as gym
-
-    from ddpg_tf.agent import DDPGAgent
-    from ddpg_tf.training import episode_limit, test_agent, train
-
-    env = gym.make(env_id, **dict(env_kwargs or {}))
-    limit = episode_limit(env)
-    agent = DDPGAgent.from_env(env, seed=seed, **dict(hyperparameters))
-    start = time.perf_counter()
-    history = train(agent, env, episodes, limit, batch_size, seed=seed, update_every=update_every, verbose=False)
-    seconds = time.perf_counter() - start
-    tests = test_agent(agent, env, test_episodes, limit, seed=10_000 + seed, verbose=False)
-    env.close()
-    final = float(np.mean(tests))
-    if not math.isfinite(final):
-        raise ValueError(f"the test return is {final} for {dict(hyperparameters)}, seed {seed}")
-    return {"final_return": final, "train_rewards": history, "train_seconds": seconds}
+    outcome = train_and_test(env_id, seed, hyperparameters=hyperparameters, env_kwargs=env_kwargs,
+                             episodes=episodes, test_episodes=test_episodes, update_every=update_every,
+                             batch_size=batch_size)  # fmt: skip
+    return {key: outcome[key] for key in ("final_return", "train_rewards", "train_seconds")}
 
 
 def sweep(
@@ -83,10 +90,19 @@ def sweep(
     verbose: bool = True,
     **run_settings: Any,
 ) -> list[Record]:
-    """Run a one-at-a-time sweep locally, trial after trial; ``run_settings`` go to ``evaluate_config``."""
+    """Run a one-at-a-time sweep locally, each distinct setting once; ``run_settings`` go to ``evaluate_config``.
+
+    Returns one record per trial of ``sweep_trials`` (a default value shared by several
+    hyperparameters is trained once and its result recorded under each).
+    """
     records = []
+    done: dict[tuple[str, str], Record] = {}
     for trial in sweep_trials(values, seeds):
-        outcome = evaluate_config({trial["parameter"]: trial["value"]}, trial["seed"], **run_settings)
+        key = setting_key(trial)
+        if key in done:
+            records.append({**trial, **done[key]})
+            continue
+        outcome = done[key] = evaluate_config({trial["parameter"]: trial["value"]}, trial["seed"], **run_settings)
         records.append({**trial, **outcome})
         if verbose:
             name, value, seed = trial["parameter"], trial["value"], trial["seed"]

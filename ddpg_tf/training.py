@@ -8,7 +8,7 @@ the state it stopped in, so the critic must still bootstrap from it.
 from __future__ import annotations
 
 import os
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
@@ -38,51 +38,135 @@ def _check_agent_fits(agent: DDPGAgent, env: Any) -> None:
 def episode_limit(env: Any, requested: int | None = None) -> int:
     """The requested limit, else the environment's own time limit (Pendulum: 200), else 1000."""
     if requested is not None:
-        return requested
+        if int(requested) < 1:
+            raise ValueError(f"max_steps must be >= 1 or None (the environment's limit), got {requested}")
+        return int(requested)
     spec = getattr(env, "spec", None)
     return spec.max_episode_steps if spec is not None and spec.max_episode_steps else 1000
+
+
+class Callback:
+    """Something ``train`` calls back: after each episode, and once when the run ends.
+
+    The tutorial's progress lines, the progress bar, TensorBoard logging,
+    checkpointing and ``on_episode_end`` are all callbacks of this shape; pass your
+    own in ``train(..., callbacks=[...])``. ``info`` holds ``steps`` (environment steps
+    so far), ``critic_loss`` and ``actor_loss`` (the last update's, ``None`` before
+    the first) and ``rewards`` (every finished episode's return, this one included).
+    """
+
+    def on_episode_end(self, episode: int, reward: float, info: dict[str, Any]) -> None:
+        """After each episode (``episode`` counts from 0, across a resumed run)."""
+
+    def on_train_end(self, interrupted: bool) -> None:
+        """Once at the end, also after Ctrl-C (``interrupted=True``) or an error."""
+
+
+class EpisodeFunction(Callback):
+    """A plain ``function(episode, reward, info)`` as a callback (``train(on_episode_end=...)``)."""
+
+    def __init__(self, function: EpisodeCallback) -> None:
+        self.function = function
+
+    def on_episode_end(self, episode: int, reward: float, info: dict[str, Any]) -> None:
+        self.function(episode, reward, info)
+
+
+class ProgressLines(Callback):
+    """The tutorial's line every ``every`` episodes: ``Episode 10, Avg Reward: ...`` (last ``every``)."""
+
+    def __init__(self, every: int = 10) -> None:
+        self.every = every
+
+    def on_episode_end(self, episode: int, reward: float, info: dict[str, Any]) -> None:
+        if episode % self.every == 0:
+            print(f"Episode {episode}, Avg Reward: {np.mean(info['rewards'][-self.every :]):.2f}", flush=True)
+
+
+class ProgressBarCallback(Callback):
+    """A progress bar on stderr with the running average return (see ``ddpg_tf.progress``)."""
+
+    def __init__(self, num_episodes: int, done: int, window: int) -> None:
+        self.bar = ProgressBar(num_episodes, done, window)
+
+    def on_episode_end(self, episode: int, reward: float, info: dict[str, Any]) -> None:
+        self.bar.update(info["rewards"], info["steps"])
+
+    def on_train_end(self, interrupted: bool) -> None:
+        self.bar.close()
+
+
+class Checkpointer(Callback):
+    """Checkpoints the agent and the finished episodes every ``every`` episodes, at the end and on Ctrl-C."""
+
+    def __init__(self, agent: DDPGAgent, folder: str | os.PathLike, every: int, num_episodes: int,
+                 verbose: bool = True, rewards: Sequence[float] = (), total_steps: int = 0) -> None:  # fmt: skip
+        self.agent, self.folder, self.every, self.num_episodes = agent, folder, every, num_episodes
+        self.verbose = verbose
+        self.progress: dict[str, Any] = {"rewards": list(rewards), "total_steps": total_steps}  # where it starts
+
+    def on_episode_end(self, episode: int, reward: float, info: dict[str, Any]) -> None:
+        self.progress = {"rewards": info["rewards"], "total_steps": info["steps"]}
+        if (episode + 1) % self.every == 0 or episode + 1 == self.num_episodes:
+            save_checkpoint(self.agent, self.folder, self.progress)
+
+    def on_train_end(self, interrupted: bool) -> None:
+        if interrupted:
+            save_checkpoint(self.agent, self.folder, self.progress)  # the episode in progress is dropped
+            if self.verbose:
+                print(f"Interrupted: {len(self.progress['rewards'])} finished episodes saved in {self.folder}",
+                      flush=True)  # fmt: skip
 
 
 def train(
     agent: DDPGAgent,
     env: Any,
     num_episodes: int = 200,
-    max_steps: int = 200,
+    max_steps: int | None = None,
     batch_size: int = 64,
     seed: int | None = None,
     *,
     update_every: int = 1,
     warmup_steps: int = 0,
+    max_total_steps: int | None = None,
+    callbacks: Sequence[Callback] = (),
     log_every: int = 10,
     verbose: bool = True,
+    progress: bool | None = None,
     on_episode_end: EpisodeCallback | None = None,
     logdir: str | os.PathLike | None = None,
     checkpoint_dir: str | os.PathLike | None = None,
     checkpoint_every: int = 10,
     resume: bool = False,
-    max_total_steps: int | None = None,
-    progress: bool | None = None,
 ) -> list[float]:
     """Train ``agent`` on ``env`` and return the total reward of each episode.
 
-    ``update_every=1`` is the tutorial's rhythm: one gradient step after every
-    environment step. ``update_every=N`` does N gradient steps in one compiled call
-    every N environment steps: the same number of updates, far less call overhead.
-    ``warmup_steps`` takes uniformly random actions for the first steps of the run.
-    ``seed`` seeds the environment; the agent's own randomness is seeded by its
-    ``seed`` argument. ``on_episode_end(episode, reward, info)`` is called after
-    each episode with the losses and step count in ``info``. With ``logdir``, each
-    episode's return, last losses, mean Q on replayed states and noise scale are
-    written for TensorBoard (``tensorboard --logdir ...``; needs the tensorboard package).
-    With ``checkpoint_dir``, the agent and the finished episodes are checkpointed every
-    ``checkpoint_every`` episodes, after the last one, and on Ctrl-C; ``resume=True``
-    continues from that checkpoint, and the returned history includes the earlier episodes.
-    ``max_total_steps`` ends the run after the episode in which that many environment
-    steps have been taken, for budgets counted in steps (episodes of LunarLander or
-    BipedalWalker vary in length). ``progress`` shows a progress bar with the running
-    average return on stderr; by default it is shown on a terminal and in a Jupyter
-    kernel, but not under ``DDPG_QUICK=1``, not with ``verbose=False`` and not in a log
-    file, where a bar's carriage returns would garble the episode lines.
+    :param agent: the agent to train (its sizes and bounds must fit ``env``).
+    :param env: a gymnasium environment with a Box action space.
+    :param num_episodes: episodes to run (the tutorial's 200).
+    :param max_steps: steps per episode at most; ``None`` (default) means the
+        environment's own time limit (200 on Pendulum, 1000 on LunarLander), else 1000.
+    :param batch_size: transitions per gradient step (the tutorial's 64).
+    :param seed: seeds the environment (first reset and the warm-up's action sampling);
+        the agent's own randomness follows its ``seed`` argument.
+    :param update_every: ``1`` is the tutorial's rhythm, one gradient step after every
+        environment step; ``N`` does N gradient steps in one compiled call every N
+        steps: the same number of updates, far less call overhead.
+    :param warmup_steps: uniformly random actions for the first steps of the run.
+    :param max_total_steps: end the run after the episode in which that many
+        environment steps have been taken (for budgets counted in steps).
+    :param callbacks: ``Callback`` objects called after each episode and at the end.
+    :param log_every: the tutorial's progress line every this many episodes.
+    :param verbose: print those lines (and resume/interrupt messages).
+    :param progress: a progress bar on stderr; by default on a terminal and in a
+        Jupyter kernel, not with ``verbose=False`` and not in a log file.
+    :param on_episode_end: shortcut for a callback ``function(episode, reward, info)``.
+    :param logdir: shortcut for TensorBoard logging there: return, last losses, mean Q
+        on replayed states, noise scale (``tensorboard --logdir ...``).
+    :param checkpoint_dir: shortcut for checkpoints there every ``checkpoint_every``
+        episodes, after the last one and on Ctrl-C.
+    :param resume: continue from the checkpoint in ``checkpoint_dir``; the returned
+        history then includes the earlier episodes.
     """
     if update_every < 1 or checkpoint_every < 1:
         raise ValueError(f"update_every and checkpoint_every must be >= 1, got {update_every}, {checkpoint_every}")
@@ -91,6 +175,7 @@ def train(
     if resume and checkpoint_dir is None:
         raise ValueError("resume=True needs the checkpoint_dir to resume from")
     _check_agent_fits(agent, env)
+    max_steps = episode_limit(env, max_steps)
     if seed is not None:
         env.action_space.seed(seed)
     rewards_history: list[float] = []
@@ -100,17 +185,23 @@ def train(
         rewards_history, total_steps = list(saved["rewards"]), int(saved["total_steps"])
         if verbose:
             print(f"Resuming from {checkpoint_dir}: {len(rewards_history)} episodes done", flush=True)
-    writer = EpisodeLogger(agent, logdir, batch_size) if logdir is not None else None
-    show_progress = progress if progress is not None else (verbose and progress_bar_wanted())
-    bar = ProgressBar(num_episodes, len(rewards_history), log_every) if show_progress else None
-
-    def checkpoint() -> None:
-        save_checkpoint(agent, checkpoint_dir, {"rewards": rewards_history, "total_steps": total_steps})
+    everyone: list[Callback] = [ProgressLines(log_every)] if verbose else []
+    if progress if progress is not None else (verbose and progress_bar_wanted()):
+        everyone.append(ProgressBarCallback(num_episodes, len(rewards_history), log_every))
+    if logdir is not None:
+        everyone.append(EpisodeLogger(agent, logdir, batch_size))
+    if on_episode_end is not None:
+        everyone.append(EpisodeFunction(on_episode_end))
+    everyone += list(callbacks)
+    if checkpoint_dir is not None:  # last, so that it saves what the other callbacks did
+        everyone.append(Checkpointer(agent, checkpoint_dir, checkpoint_every, num_episodes, verbose,
+                                     rewards_history, total_steps))  # fmt: skip
 
     # With updates every N > 1 steps the actor is still between updates, so acting
     # goes through a numpy snapshot of it (about 20x cheaper than a TensorFlow call),
     # dropped whenever the weights may have changed.
     snapshot = None
+    interrupted = False
     try:
         for episode in range(len(rewards_history), num_episodes):
             if max_total_steps is not None and total_steps >= max_total_steps:
@@ -139,37 +230,24 @@ def train(
                 if terminated or truncated:
                     break
             agent.end_episode(batch_size)
-            snapshot = None  # a new perturbed actor (parameter noise); the callback may change weights too
+            snapshot = None  # a new perturbed actor (parameter noise); a callback may change weights too
             rewards_history.append(episode_reward)
-            if verbose and episode % log_every == 0:
-                print(f"Episode {episode}, Avg Reward: {np.mean(rewards_history[-log_every:]):.2f}", flush=True)
-            info = {"steps": total_steps, "critic_loss": None, "actor_loss": None}
+            info = {"steps": total_steps, "critic_loss": None, "actor_loss": None, "rewards": rewards_history}
             if losses is not None:
                 info["critic_loss"], info["actor_loss"] = losses
-            if bar is not None:
-                bar.update(rewards_history, total_steps)
-            if writer is not None:
-                writer.log(episode, episode_reward, info)
-            if on_episode_end is not None:
-                on_episode_end(episode, episode_reward, info)
-            if checkpoint_dir is not None and ((episode + 1) % checkpoint_every == 0 or episode + 1 == num_episodes):
-                checkpoint()
+            for callback in everyone:
+                callback.on_episode_end(episode, episode_reward, info)
     except KeyboardInterrupt:
-        if checkpoint_dir is not None:
-            checkpoint()  # the finished episodes are kept; the one in progress is dropped
-            if verbose:
-                print(f"Interrupted: {len(rewards_history)} finished episodes saved in {checkpoint_dir}", flush=True)
+        interrupted = True
         raise
     finally:
-        if writer is not None:
-            writer.close()
-        if bar is not None:
-            bar.close()
+        for callback in everyone:
+            callback.on_train_end(interrupted)
     return rewards_history
 
 
-class EpisodeLogger:
-    """Writes one point per episode to TensorBoard event files with ``tf.summary``."""
+class EpisodeLogger(Callback):
+    """Writes one point per episode to TensorBoard event files with ``tf.summary`` (``train(logdir=...)``)."""
 
     def __init__(self, agent: DDPGAgent, logdir: str | os.PathLike, batch_size: int = 64) -> None:
         import tensorflow as tf
@@ -188,10 +266,10 @@ class EpisodeLogger:
         """Q(s, actor(s)) averaged over replayed states: what the critic thinks the policy earns."""
         if self.agent.buffer.size() < self.batch_size:
             return None
-        states = self.agent.buffer.sample(self.batch_size, rng=self.rng)[0]
+        states = self.agent.buffer.uniform_sample(self.batch_size, rng=self.rng)[0]
         return float(self.tf.reduce_mean(self.agent.critic(states, self.agent.actor(states))))
 
-    def log(self, episode: int, episode_reward: float, info: dict[str, Any]) -> None:
+    def on_episode_end(self, episode: int, episode_reward: float, info: dict[str, Any]) -> None:
         values = {
             "episode/return": episode_reward,
             "train/critic_loss": info["critic_loss"],
@@ -206,7 +284,7 @@ class EpisodeLogger:
                     self.tf.summary.scalar(name, value, step=episode)
         self.writer.flush()
 
-    def close(self) -> None:
+    def on_train_end(self, interrupted: bool) -> None:
         self.writer.close()
 
 
@@ -214,12 +292,21 @@ def test_agent(
     agent: DDPGAgent,
     env: Any,
     episodes: int = 5,
-    max_steps: int = 200,
+    max_steps: int | None = None,
     seed: int | None = None,
     verbose: bool = True,
 ) -> list[float]:
-    """Run noise-free episodes and return their total rewards."""
+    """Run noise-free episodes and return their total rewards.
+
+    :param agent: the agent to test (its sizes and bounds must fit ``env``).
+    :param env: the environment to test on.
+    :param episodes: how many episodes (the tutorial's 5).
+    :param max_steps: steps per episode at most; ``None`` means the environment's time limit.
+    :param seed: episode ``i`` starts from ``env.reset(seed=seed + i)``; ``None``: unseeded.
+    :param verbose: print the tutorial's ``Test Episode 1, Total Reward: ...`` lines.
+    """
     _check_agent_fits(agent, env)
+    max_steps = episode_limit(env, max_steps)
     totals: list[float] = []
     for episode in range(episodes):
         state, _ = env.reset(seed=seed + episode if seed is not None else None)

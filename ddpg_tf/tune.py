@@ -15,7 +15,7 @@ import tempfile
 from collections.abc import Iterable, Mapping, Sequence
 from typing import Any
 
-from ddpg_tf.sweep import Record, evaluate_config, sweep_trials
+from ddpg_tf.sweep import Record, evaluate_config, setting_key, sweep_trials
 
 
 def _run_trial(config: dict[str, Any]) -> None:
@@ -45,7 +45,13 @@ def tune_sweep(
     name: str = "ddpg_sweep",
     **run_settings: Any,
 ) -> list[Record]:
-    """Run the one-at-a-time sweep on Ray Tune; returns the records ``sweep`` would, in its order."""
+    """Run the one-at-a-time sweep on Ray Tune; returns the records ``sweep`` would, in its order.
+
+    Each distinct setting runs once, as in ``sweep``. ``address`` joins a running cluster
+    (``"auto"``, ``"ray://head:10001"``; ``None`` starts Ray here), ``cpus_per_trial`` is each
+    trial's share of cores, ``storage_path`` where Tune keeps its files (default: a
+    temporary folder), ``run_settings`` go to ``evaluate_config``.
+    """
     try:
         import ray
         from ray import tune
@@ -53,6 +59,7 @@ def tune_sweep(
         raise ImportError("tune_sweep needs Ray: pip install -r requirements-ray.txt") from error
 
     trials = sweep_trials(values, seeds)
+    distinct = list({setting_key(trial): trial for trial in reversed(trials)}.values())[::-1]  # first of each
     started_here = not ray.is_initialized()
     if started_here:
         ray.init(address=address, include_dashboard=False, logging_level="ERROR", log_to_driver=False)
@@ -60,7 +67,7 @@ def tune_sweep(
     try:
         tuner = tune.Tuner(
             tune.with_resources(_run_trial, {"cpu": cpus_per_trial}),
-            param_space={"trial": tune.grid_search(trials), "cpus_per_trial": cpus_per_trial,
+            param_space={"trial": tune.grid_search(distinct), "cpus_per_trial": cpus_per_trial,
                          "run_settings": dict(run_settings)},  # fmt: skip
             tune_config=tune.TuneConfig(metric="final_return", mode="max"),
             run_config=tune.RunConfig(name=name, storage_path=storage, verbose=0),
@@ -68,17 +75,14 @@ def tune_sweep(
         results = tuner.fit()
         errors = [result.error for result in results if result.error is not None]
         if errors:
-            raise RuntimeError(f"{len(errors)} of {len(trials)} Ray Tune trials failed; the first: {errors[0]}")
-        by_trial = {}
-        for result in results:
-            trial = result.config["trial"]
-            by_trial[(trial["parameter"], repr(trial["value"]), trial["seed"])] = result.metrics
+            raise RuntimeError(f"{len(errors)} of {len(distinct)} Ray Tune trials failed; the first: {errors[0]}")
+        by_setting = {setting_key(result.config["trial"]): result.metrics for result in results}
     finally:
         if started_here:
             ray.shutdown()
     records = []
     for trial in trials:
-        metrics = by_trial[(trial["parameter"], repr(trial["value"]), trial["seed"])]
+        metrics = by_setting[setting_key(trial)]
         records.append({**trial, "final_return": float(metrics["final_return"]),
                         "train_seconds": float(metrics["train_seconds"]),
                         "train_rewards": list(metrics["train_rewards"])})  # fmt: skip

@@ -81,8 +81,8 @@ def test_weighted_update_with_unit_weights_equals_the_uniform_update():
     uniform, weighted = per_agent(), per_agent(prioritized_replay=True)
     batch = tf.constant(uniform.buffer.sample_packed(1, 32))
     rates = tf.constant([0.99, 0.005])
-    losses = uniform._concrete("learn")(batch, rates)
-    weighted_losses = weighted._concrete("learn_weighted")(batch, rates, tf.ones((1, 32, 1)))
+    losses = uniform._compiled["learn"](batch, rates)
+    weighted_losses = weighted._compiled["learn_weighted"](batch, rates, tf.ones((1, 32, 1)))
     np.testing.assert_allclose([float(x) for x in losses], [float(x) for x in weighted_losses[:2]], rtol=1e-5)
 
 
@@ -91,7 +91,7 @@ def test_prioritized_agent_updates_priorities_from_td_errors():
     batch, weights, _ = agent.buffer.sample_prioritized(1, 32)
     states, actions, rewards, next_states, dones = agent.buffer.split(batch[0])
     expected_td = agent.bellman_targets(rewards, next_states, dones).numpy() - agent.critic(states, actions).numpy()
-    _, _, td = agent._concrete("learn_weighted")(tf.constant(batch), tf.constant([0.99, 0.005]), tf.constant(weights))
+    _, _, td = agent._compiled["learn_weighted"](tf.constant(batch), tf.constant([0.99, 0.005]), tf.constant(weights))
     np.testing.assert_allclose(td.numpy()[0], expected_td[:, 0], rtol=1e-4, atol=1e-5)
     before = agent.buffer.tree.total
     assert agent.update(32) is not None

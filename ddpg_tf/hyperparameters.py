@@ -1,0 +1,114 @@
+"""Every hyperparameter of ``DDPGAgent``, defined once.
+
+The agent's keyword arguments, the ``config.json`` it saves, the command line's
+flags with their ``--help`` text, and the names a sweep may vary are all read from
+the ``Hyperparameters`` dataclass below, so adding or renaming one is one edit here.
+Defaults are the tutorial's where it has one; the other options are off by default.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+NOISE_TYPE_CHOICES = ("gaussian", "ou", "parameter")
+
+
+def _field(default: Any, help: str, **metadata: Any) -> Any:
+    """A dataclass field whose ``help`` documents it here, in ``--help`` and in the docs."""
+    if isinstance(default, list | tuple):
+        return dataclasses.field(default_factory=lambda: tuple(default), metadata={"help": help, **metadata})
+    return dataclasses.field(default=default, metadata={"help": help, **metadata})
+
+
+@dataclasses.dataclass(frozen=True)
+class Hyperparameters:
+    """The settings of a DDPG agent, checked when made.
+
+    Units: learning rates per Adam step; ``gamma`` per environment step; ``tau`` per
+    gradient step; noise scales in the action's own units (the tutorial's 0.2 is
+    absolute, whatever the action range); capacities in transitions.
+    """
+
+    actor_lr: float = _field(0.001, "Adam learning rate of the actor (tutorial: 0.001)")
+    critic_lr: float = _field(0.002, "Adam learning rate of the critic (tutorial: 0.002)")
+    gamma: float = _field(0.99, "discount per environment step, in [0, 1]")
+    tau: float = _field(0.005, "soft target update rate per gradient step, in (0, 1]")
+    noise_stddev: float = _field(0.2, "exploration noise scale in action units (parameter noise: its target "
+                                 "distance in action space)")  # fmt: skip
+    noise_type: str = _field("gaussian", "exploration: gaussian (tutorial), ou (Ornstein-Uhlenbeck, the DDPG "
+                             "paper's) or parameter (adaptive parameter-space noise)",
+                             choices=NOISE_TYPE_CHOICES)  # fmt: skip
+    noise_decay: float = _field(1.0, "noise scale multiplied by this after every episode, in (0, 1]; 1: constant")
+    min_noise_stddev: float = _field(0.0, "floor the decaying noise scale never goes below")
+    buffer_capacity: int = _field(100000, "replay buffer size in transitions; the oldest are overwritten")
+    hidden_units: tuple[int, ...] = _field((400, 300), "hidden layer widths of actor and critic (tutorial: 400 300)")
+    layer_norm: bool = _field(False, "layer normalisation after each hidden Dense layer (Ba et al. 2016)")
+    prioritized_replay: bool = _field(False, "sample by TD error (Schaul et al. 2015) instead of uniformly")
+    per_alpha: float = _field(0.6, "prioritized replay: how strongly priorities skew sampling, in [0, 1]")
+    per_beta: float = _field(0.4, "prioritized replay: initial importance-weight exponent, annealed to 1")
+    per_beta_steps: int = _field(100000, "prioritized replay: batches over which beta anneals to 1")
+    jit_compile: bool = _field(True, "compile the update and the policy with XLA")
+    seed: int | None = _field(None, "seed of weights, noise and replay sampling; None: drawn from numpy's "
+                              "global generator, so keras.utils.set_random_seed(n) reproduces a run")  # fmt: skip
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "hidden_units", tuple(int(units) for units in self.hidden_units))
+        problems = []
+        if not 0.0 <= self.gamma <= 1.0:
+            problems.append(f"gamma must be in [0, 1], got {self.gamma}")
+        if not 0.0 < self.tau <= 1.0:
+            problems.append(f"tau must be in (0, 1], got {self.tau}")
+        if self.actor_lr <= 0 or self.critic_lr <= 0:
+            problems.append(f"learning rates must be > 0, got actor_lr={self.actor_lr}, critic_lr={self.critic_lr}")
+        if self.noise_type not in NOISE_TYPE_CHOICES:
+            problems.append(f"noise_type must be one of {list(NOISE_TYPE_CHOICES)}, got {self.noise_type!r}")
+        if self.noise_stddev < 0 or self.min_noise_stddev < 0:
+            problems.append(f"noise scales must be >= 0, got {self.noise_stddev} and {self.min_noise_stddev}")
+        if not 0.0 < self.noise_decay <= 1.0:
+            problems.append(f"noise_decay must be in (0, 1], got {self.noise_decay}")
+        if self.buffer_capacity < 1:
+            problems.append(f"buffer_capacity must be >= 1, got {self.buffer_capacity}")
+        if not self.hidden_units or min(self.hidden_units) < 1:
+            problems.append(f"hidden_units needs at least one positive width, got {self.hidden_units}")
+        if not (0.0 <= self.per_alpha <= 1.0 and 0.0 <= self.per_beta <= 1.0):
+            problems.append(f"per_alpha and per_beta must be in [0, 1], got {self.per_alpha}, {self.per_beta}")
+        if problems:
+            raise ValueError("; ".join(problems))
+
+    @classmethod
+    def names(cls) -> tuple[str, ...]:
+        """The hyperparameters' names, in definition order."""
+        return tuple(field.name for field in dataclasses.fields(cls))
+
+    @classmethod
+    def defaults(cls) -> dict[str, Any]:
+        """Each hyperparameter's default value."""
+        return dataclasses.asdict(cls())
+
+    @classmethod
+    def from_mapping(cls, values: Mapping[str, Any]) -> Hyperparameters:
+        """Like ``Hyperparameters(**values)``, but an unknown name is a ValueError that lists the known ones."""
+        unknown = sorted(set(values) - set(cls.names()))
+        if unknown:
+            raise ValueError(f"unknown hyperparameter(s) {unknown}; known: {sorted(cls.names())}")
+        return cls(**values)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain JSON-ready values (``hidden_units`` as a list), as saved in ``config.json``."""
+        values = dataclasses.asdict(self)
+        values["hidden_units"] = list(self.hidden_units)
+        return values
+
+    def replace(self, **changes: Any) -> Hyperparameters:
+        return dataclasses.replace(self, **changes)
+
+
+def describe(name: str) -> str:
+    """The one-line meaning of a hyperparameter, as ``--help`` prints it."""
+    return next(field for field in dataclasses.fields(Hyperparameters) if field.name == name).metadata["help"]
+
+
+def field_choices(name: str) -> Sequence[str] | None:
+    return next(field for field in dataclasses.fields(Hyperparameters) if field.name == name).metadata.get("choices")

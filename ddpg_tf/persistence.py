@@ -1,0 +1,105 @@
+"""Saving and loading a whole agent: networks, optimizers, replay buffer, noise and settings.
+
+A saved agent is a folder: ``weights.npz`` (every network's and optimizer's
+variables), ``buffer.npz`` (the replay buffer and its position), ``config.json``
+(sizes, bounds, hyperparameters, the noise's and the sampler's generator states)
+and ``actor.keras``, which ``keras.models.load_model`` can read on its own. Plain
+arrays and JSON, no pickle: loading a file never runs code from it.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import zipfile
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+if TYPE_CHECKING:
+    from ddpg_tf.agent import DDPGAgent
+
+SAVE_FORMAT = "ddpg_tf-agent"
+SAVE_VERSION = 1
+OPTIMIZERS = ("actor_optimizer", "critic_optimizer")
+
+
+def save_agent(agent: DDPGAgent, path: str | os.PathLike) -> Path:
+    """Write ``agent`` to the folder ``path`` (created if needed) and return it."""
+    folder = Path(path)
+    folder.mkdir(parents=True, exist_ok=True)
+    arrays: dict[str, np.ndarray] = {}
+    for name, model in agent.networks().items():
+        for i, weight in enumerate(model.get_weights()):
+            arrays[f"{name}/{i}"] = weight
+    for name in OPTIMIZERS:
+        for i, variable in enumerate(getattr(agent, name).variables):
+            arrays[f"{name}/{i}"] = np.asarray(variable)
+    np.savez(folder / "weights.npz", **arrays)
+    np.savez(folder / "buffer.npz", **agent.buffer.state_dict())
+    agent.actor.save(folder / "actor.keras")
+    config = {
+        "format": SAVE_FORMAT,
+        "version": SAVE_VERSION,
+        "state_dim": agent.state_dim,
+        "action_dim": agent.action_dim,
+        "action_high": agent.action_high.tolist(),
+        "action_low": agent.action_low.tolist(),
+        "hyperparameters": agent.hyperparameters,
+        "noise": agent.noise.state(),
+        "buffer_rng": agent.buffer.rng.bit_generator.state,
+    }
+    (folder / "config.json").write_text(json.dumps(config, indent=2))
+    return folder
+
+
+def load_agent(cls: type[DDPGAgent], path: str | os.PathLike) -> DDPGAgent:
+    """Rebuild an agent saved by ``save_agent``; it acts and trains on exactly where it stopped."""
+    folder = Path(path)
+    config = read_config(folder)
+    hyperparameters = dict(config["hyperparameters"])
+    saved_seed = hyperparameters.get("seed")
+    hyperparameters["seed"] = None  # the saved weights and generator states replace any seeding
+    agent = cls(config["state_dim"], config["action_dim"], config["action_high"], config["action_low"],
+                **hyperparameters)  # fmt: skip
+    agent.config = agent.config.replace(seed=saved_seed)
+    restore_agent(agent, folder, config)
+    return agent
+
+
+def restore_agent(agent: DDPGAgent, path: str | os.PathLike, config: dict[str, Any] | None = None) -> None:
+    """Load a saved agent's state into ``agent`` (same sizes and bounds), e.g. to resume training."""
+    folder = Path(path)
+    config = read_config(folder) if config is None else config
+    saved = (config["state_dim"], config["action_dim"], config["action_low"], config["action_high"])
+    mine = (agent.state_dim, agent.action_dim, agent.action_low.tolist(), agent.action_high.tolist())
+    if saved != mine:
+        raise ValueError(f"the agent saved in {folder} has sizes and bounds {saved}, this one {mine}")
+    try:
+        with np.load(folder / "weights.npz") as arrays:
+            for name, model in agent.networks().items():
+                model.set_weights([arrays[f"{name}/{i}"] for i in range(len(model.weights))])
+            for name in OPTIMIZERS:
+                for i, variable in enumerate(getattr(agent, name).variables):
+                    variable.assign(arrays[f"{name}/{i}"])
+        with np.load(folder / "buffer.npz") as buffer_state:
+            agent.buffer.load_state_dict(dict(buffer_state))
+    except (OSError, KeyError, ValueError, zipfile.BadZipFile) as error:
+        raise ValueError(f"saved agent in {folder} is incomplete or damaged: {error}") from None
+    agent.noise.load_state(config["noise"])
+    agent.buffer.rng.bit_generator.state = config["buffer_rng"]
+
+
+def read_config(folder: Path) -> dict[str, Any]:
+    """``config.json`` of a saved agent, checked for format and version."""
+    config_path = Path(folder) / "config.json"
+    if not config_path.is_file():
+        raise ValueError(f"{folder} is not a saved DDPGAgent: {config_path.name} is missing")
+    try:
+        config = json.loads(config_path.read_text())
+    except json.JSONDecodeError as error:
+        raise ValueError(f"{config_path} is damaged: {error}") from None
+    if config.get("format") != SAVE_FORMAT or config.get("version") != SAVE_VERSION:
+        raise ValueError(f"{config_path} is not a version-{SAVE_VERSION} {SAVE_FORMAT} file")
+    return config
