@@ -37,7 +37,12 @@ NETWORKS = ("actor", "critic", "target_actor", "target_critic")
 
 
 def soft_update(target: keras.Model, online: keras.Model, tau: Any) -> None:
-    """``target = tau * online + (1 - tau) * target`` for every variable (works eagerly and in graphs)."""
+    """``target = tau * online + (1 - tau) * target`` for every variable (works eagerly and in graphs).
+
+    :param target: the slowly following copy, changed in place.
+    :param online: the network being trained (same architecture).
+    :param tau: the step towards it: 1 copies, small values follow slowly (the tutorial's 0.005).
+    """
     for target_var, online_var in zip(target.weights, online.weights, strict=True):
         target_var.assign(tau * online_var + (1.0 - tau) * target_var)
 

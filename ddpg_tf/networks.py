@@ -44,6 +44,12 @@ class Actor(keras.Model):
     The tutorial multiplies ``tanh`` by ``action_high``, which only fits symmetric
     bounds. Here tanh's ``[-1, 1]`` is mapped affinely onto ``[low, high]`` per
     dimension; with ``action_low=None`` that is exactly ``tanh * action_high``.
+
+    :param action_dim: number of action dimensions.
+    :param action_high: upper bound, a scalar or one per dimension.
+    :param action_low: lower bound; ``None`` means ``-action_high`` (the tutorial's case).
+    :param hidden_units: hidden layer widths (the tutorial's 400, 300).
+    :param layer_norm: layer normalisation between each hidden Dense layer and its ReLU.
     """
 
     def __init__(
@@ -141,6 +147,10 @@ class Critic(keras.Model):
     """Action-value function Q(state, action), called as ``critic(states, actions)``.
 
     As in the tutorial (and the DDPG paper) the action joins after the first layer.
+
+    :param hidden_units: hidden layer widths; the first sees the state alone, the rest
+        the state features and the action together (the tutorial's 400, 300).
+    :param layer_norm: layer normalisation between each hidden Dense layer and its ReLU.
     """
 
     def __init__(self, hidden_units: Sequence[int] = (400, 300), layer_norm: bool = False, **kwargs: Any) -> None:

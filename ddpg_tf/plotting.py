@@ -10,7 +10,11 @@ from matplotlib.figure import Figure
 
 
 def moving_average(values: Sequence[float], window: int = 10) -> np.ndarray:
-    """Mean of the last ``window`` values at each point (fewer at the start), like the progress line."""
+    """Mean of the last ``window`` values at each point (fewer at the start), like the progress line.
+
+    :param values: one number per episode.
+    :param window: how many of the latest values each point averages.
+    """
     values = np.asarray(values, dtype=np.float64)
     cumulative = np.concatenate([[0.0], np.cumsum(values)])
     ends = np.arange(1, len(values) + 1)
@@ -29,6 +33,11 @@ def plot_rewards(
     Uses a bare ``Figure`` (not pyplot), so it works without a display and leaves no
     figure open in scripts and loops. Jupyter shows the returned figure inline once
     ``matplotlib.pyplot`` has been imported (that registers the inline formatter).
+
+    :param history: total reward of each episode, as ``train`` returns it.
+    :param path: PNG file to write (the tutorial's ``ddpg_training.png``); ``None``: don't save.
+    :param title: the figure's title (the tutorial's ``DDPG Training on Pendulum-v1``).
+    :param window: episodes in the moving average drawn over the raw curve.
     """
     figure = Figure(figsize=(8, 4.5))
     axes = figure.subplots()

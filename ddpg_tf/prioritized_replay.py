@@ -21,6 +21,8 @@ class SumTree:
 
     Stored as one array: node ``i`` has children ``2i`` and ``2i + 1``, the root is
     node 1 and the leaves start at ``self.leaves`` (a power of two).
+
+    :param capacity: number of leaves used (one per buffer slot).
     """
 
     def __init__(self, capacity: int) -> None:

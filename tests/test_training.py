@@ -127,14 +127,38 @@ def test_progress_bar_goes_to_stderr_and_the_tutorial_lines_stay_on_stdout(capsy
     assert "3/3" in err and "avg1=" in err and "steps=60" in err  # the window is log_every, as in the lines
 
 
-def test_progress_bar_is_off_by_default_in_a_log_file_and_in_quick_mode(monkeypatch):
+def test_progress_bar_is_off_by_default_in_a_log_file(monkeypatch):
     from ddpg_tf.progress import progress_bar_wanted
 
     monkeypatch.setattr("sys.stderr", io.StringIO())  # not a terminal
     monkeypatch.delitem(sys.modules, "ipykernel", raising=False)
-    monkeypatch.setenv("DDPG_QUICK", "0")
     assert not progress_bar_wanted()
     monkeypatch.setitem(sys.modules, "ipykernel", sys)  # as inside a Jupyter kernel
     assert progress_bar_wanted()
-    monkeypatch.setenv("DDPG_QUICK", "1")
-    assert not progress_bar_wanted()
+
+
+def test_callbacks_see_every_episode_and_the_end_also_after_ctrl_c(countdown_env):
+    from ddpg_tf.training import Callback
+
+    class Recorder(Callback):
+        def __init__(self):
+            self.seen, self.ended = [], None
+
+        def on_episode_end(self, episode, reward, info):
+            self.seen.append((episode, reward, info["steps"], len(info["rewards"])))
+            if episode == 2 and stop_at_two:
+                raise KeyboardInterrupt
+
+        def on_train_end(self, interrupted):
+            self.ended = interrupted
+
+    env = countdown_env(terminate_after=4)
+    agent = DDPGAgent.from_env(env, hidden_units=(8,), seed=0)
+    stop_at_two = False
+    recorder = Recorder()
+    history = train(agent, env, num_episodes=3, batch_size=4, verbose=False, callbacks=[recorder])
+    assert recorder.seen == [(i, history[i], 4 * (i + 1), i + 1) for i in range(3)] and recorder.ended is False
+    stop_at_two, recorder = True, Recorder()
+    with pytest.raises(KeyboardInterrupt):
+        train(agent, env, num_episodes=5, batch_size=4, verbose=False, callbacks=[recorder])
+    assert len(recorder.seen) == 3 and recorder.ended is True
