@@ -116,7 +116,7 @@ class DDPGAgent:
         self.seed = config.seed
 
         # With no seed, the generators follow numpy's global state (keras.utils.set_random_seed).
-        noise_seed, buffer_seed = seed_sequence(config.seed).spawn(2)
+        noise_seed, buffer_seed, smoothing_seed = seed_sequence(config.seed).spawn(3)
         if config.seed is not None:
             keras.utils.set_random_seed(config.seed)  # the networks' initial weights
         self.actor = self._new_actor()
@@ -126,11 +126,22 @@ class DDPGAgent:
         # Built above, so get_weights() is not empty and this really copies.
         self.target_actor.set_weights(self.actor.get_weights())
         self.target_critic.set_weights(self.critic.get_weights())
+        # TD3's second critic, built after the four DDPG networks so that their weights stay as DDPG's.
+        self.critic_2: Critic | None = None
+        self.target_critic_2: Critic | None = None
+        if config.twin_critics:
+            self.critic_2 = build_critic(self._new_critic(), self.state_dim, self.action_dim)
+            self.target_critic_2 = build_critic(self._new_critic(), self.state_dim, self.action_dim)
+            self.target_critic_2.set_weights(self.critic_2.get_weights())
 
         self.actor_optimizer = keras.optimizers.Adam(learning_rate=config.actor_lr)
-        self.critic_optimizer = keras.optimizers.Adam(learning_rate=config.critic_lr)
+        self.critic_optimizer = keras.optimizers.Adam(learning_rate=config.critic_lr)  # one Adam for both critics
         self.actor_optimizer.build(self.actor.trainable_variables)
-        self.critic_optimizer.build(self.critic.trainable_variables)
+        self.critic_optimizer.build(self._critic_variables())
+        # TD3's counters: critic steps (for the delay) and the smoothing noise's stateless seed.
+        self.critic_steps = tf.Variable(0, dtype=tf.int64, trainable=False, name="critic_steps")
+        first_seed = int(smoothing_seed.generate_state(1)[0])
+        self.smoothing_seed = tf.Variable([first_seed, 0], dtype=tf.int64, trainable=False, name="smoothing_seed")
 
         if config.prioritized_replay:
             self.buffer: ReplayBuffer = PrioritizedReplayBuffer(
@@ -146,6 +157,7 @@ class DDPGAgent:
         if isinstance(self.noise, ParameterNoise):
             self.noise.bind(self.actor, self._new_actor)  # explores with a perturbed copy, redrawn each episode
         self._compiled = CompiledFunctions(self._compiled_table(), config.jit_compile)
+        self._last_actor_loss = float("nan")
 
     def _new_actor(self) -> Actor:
         actor = Actor(self.action_dim, self.action_high, self.action_low, self.config.hidden_units,
@@ -177,9 +189,15 @@ class DDPGAgent:
         """The agent's settings as a plain dict (what ``config.json`` saves); ``gamma``/``tau`` as now set."""
         return {**self.config.to_dict(), "gamma": self.gamma, "tau": self.tau}
 
+    def _critic_variables(self) -> list[tf.Variable]:
+        critics = [self.critic] if self.critic_2 is None else [self.critic, self.critic_2]
+        return [variable for critic in critics for variable in critic.trainable_variables]
+
     def networks(self) -> dict[str, keras.Model]:
-        """Every network the agent holds, by name (parameter noise adds its perturbed actor)."""
+        """Every network the agent holds, by name (TD3 adds a second critic, parameter noise a perturbed actor)."""
         models = {name: getattr(self, name) for name in NETWORKS}
+        if self.critic_2 is not None:
+            models["critic_2"], models["target_critic_2"] = self.critic_2, self.target_critic_2
         perturbed = getattr(self.noise, "perturbed_actor", None)
         if perturbed is not None:
             models["perturbed_actor"] = perturbed
@@ -264,14 +282,40 @@ class DDPGAgent:
             learn = self._compiled["learn_weighted"]
             critic_loss, actor_loss, td_errors = learn(tf.constant(batches.rows), rates, tf.constant(batches.weights))
             self.buffer.update_priorities(batches.indices, td_errors.numpy())
-        return float(critic_loss), float(actor_loss)
+        actor_loss = float(actor_loss)
+        if np.isnan(actor_loss):  # a delayed actor (TD3) that did not move in this call: report its last loss
+            actor_loss = self._last_actor_loss
+        self._last_actor_loss = actor_loss
+        return float(critic_loss), actor_loss
+
+    def target_actions(self, next_states: Any) -> tf.Tensor:
+        """The action the target uses at ``s'``: ``mu'(s')``, with TD3's smoothing noise if it is on.
+
+        Smoothing adds ``N(0, target_policy_noise)`` clipped to ``+-target_noise_clip`` (both
+        as fractions of the action half-range), then clips into the action bounds.
+        """
+        actions = self.target_actor(next_states)
+        if self.config.target_policy_noise > 0:
+            half_range = tf.constant((self.action_high - self.action_low) / 2.0)
+            seed = self.smoothing_seed.assign_add(tf.constant([0, 1], tf.int64))
+            noise = tf.random.stateless_normal(tf.shape(actions), seed=seed) * self.config.target_policy_noise
+            clip = self.config.target_noise_clip
+            actions = tf.clip_by_value(actions + tf.clip_by_value(noise, -clip, clip) * half_range,
+                                       self.action_low, self.action_high)  # fmt: skip
+        return actions
 
     def bellman_targets(self, rewards: Any, next_states: Any, dones: Any, gamma: Any = None) -> tf.Tensor:
-        """``r + gamma * (1 - terminated) * Q'(s', mu'(s'))``, one per sample, shape ``(batch, 1)``."""
+        """``r + gamma * (1 - terminated) * Q'(s', mu'(s'))``, one per sample, shape ``(batch, 1)``.
+
+        With ``twin_critics`` (TD3), ``Q'`` is the smaller of the two target critics' estimates.
+        """
         gamma = self.gamma if gamma is None else gamma
         rewards = tf.reshape(tf.cast(rewards, tf.float32), (-1, 1))
         dones = tf.reshape(tf.cast(dones, tf.float32), (-1, 1))
-        next_q = self.target_critic(next_states, self.target_actor(next_states))
+        next_actions = self.target_actions(next_states)
+        next_q = self.target_critic(next_states, next_actions)
+        if self.target_critic_2 is not None:
+            next_q = tf.minimum(next_q, self.target_critic_2(next_states, next_actions))
         return rewards + gamma * (1.0 - dones) * next_q
 
     def _train_step(self, states, actions, rewards, next_states, dones, gamma, tau, weights=None):
@@ -280,12 +324,27 @@ class DDPGAgent:
         with tf.GradientTape() as tape:
             q_values = self.critic(states, actions)
             squared_errors = tf.square(targets - q_values)
+            if self.critic_2 is not None:  # both critics regress on the same (clipped double-Q) target
+                squared_errors = squared_errors + tf.square(targets - self.critic_2(states, actions))
             if weights is not None:  # importance sampling corrects prioritized replay's bias
                 squared_errors = weights * squared_errors
             critic_loss = tf.reduce_mean(squared_errors)
-        critic_vars = self.critic.trainable_variables
+        critic_vars = self._critic_variables()
         self.critic_optimizer.apply_gradients(zip(tape.gradient(critic_loss, critic_vars), critic_vars))
 
+        if self.config.policy_delay == 1:
+            actor_loss = self._actor_and_target_step(states, tau)
+        else:  # TD3: the actor and the targets move every policy_delay critic steps (NaN: not this step)
+            steps = self.critic_steps.assign_add(1)
+            actor_loss = tf.cond(
+                steps % self.config.policy_delay == 0,
+                lambda: self._actor_and_target_step(states, tau),
+                lambda: tf.constant(float("nan")),
+            )
+        return critic_loss, actor_loss, targets - q_values
+
+    def _actor_and_target_step(self, states: tf.Tensor, tau: tf.Tensor) -> tf.Tensor:
+        """The deterministic policy gradient step on the actor (through critic 1), then the soft updates."""
         with tf.GradientTape() as tape:
             actor_loss = -tf.reduce_mean(self.critic(states, self.actor(states)))
         actor_vars = self.actor.trainable_variables
@@ -293,19 +352,29 @@ class DDPGAgent:
 
         soft_update(self.target_actor, self.actor, tau)
         soft_update(self.target_critic, self.critic, tau)
-        return critic_loss, actor_loss, targets - q_values
+        if self.critic_2 is not None:
+            soft_update(self.target_critic_2, self.critic_2, tau)
+        return actor_loss
 
     def _learn_steps_graph(self, batches, rates):
         gamma, tau = rates[0], rates[1]
         num_steps = tf.shape(batches)[0]
         critic_total = tf.constant(0.0)
         actor_total = tf.constant(0.0)
+        actor_steps = tf.constant(0.0)
         for i in tf.range(num_steps):
             critic_loss, actor_loss, _ = self._train_step(*self.buffer.split(batches[i]), gamma, tau)
             critic_total += critic_loss
-            actor_total += actor_loss
+            if self.config.policy_delay == 1:
+                actor_total += actor_loss
+            else:  # only the steps that moved the actor count in its mean loss
+                moved = tf.logical_not(tf.math.is_nan(actor_loss))
+                actor_total += tf.where(moved, actor_loss, 0.0)
+                actor_steps += tf.cast(moved, tf.float32)
         steps = tf.cast(num_steps, tf.float32)
-        return critic_total / steps, actor_total / steps
+        if self.config.policy_delay == 1:
+            return critic_total / steps, actor_total / steps
+        return critic_total / steps, actor_total / actor_steps  # NaN when the actor never moved
 
     def _learn_weighted_steps_graph(self, batches, rates, weights):
         # A twin of the loop above rather than one loop with options: TD-error
@@ -315,19 +384,28 @@ class DDPGAgent:
         num_steps = tf.shape(batches)[0]
         critic_total = tf.constant(0.0)
         actor_total = tf.constant(0.0)
+        actor_steps = tf.constant(0.0)
         td_errors = tf.TensorArray(tf.float32, size=num_steps)
         for i in tf.range(num_steps):
             critic_loss, actor_loss, td = self._train_step(*self.buffer.split(batches[i]), gamma, tau, weights[i])
             critic_total += critic_loss
-            actor_total += actor_loss
+            if self.config.policy_delay == 1:
+                actor_total += actor_loss
+            else:
+                moved = tf.logical_not(tf.math.is_nan(actor_loss))
+                actor_total += tf.where(moved, actor_loss, 0.0)
+                actor_steps += tf.cast(moved, tf.float32)
             td_errors = td_errors.write(i, td[:, 0])
         steps = tf.cast(num_steps, tf.float32)
-        return critic_total / steps, actor_total / steps, td_errors.stack()
+        actor_mean = actor_total / steps if self.config.policy_delay == 1 else actor_total / actor_steps
+        return critic_total / steps, actor_mean, td_errors.stack()
 
     def update_target_networks(self) -> None:
-        """Soft update of both target networks with rate ``tau``."""
+        """Soft update of every target network with rate ``tau``."""
         soft_update(self.target_actor, self.actor, self.tau)
         soft_update(self.target_critic, self.critic, self.tau)
+        if self.critic_2 is not None:
+            soft_update(self.target_critic_2, self.critic_2, self.tau)
 
     def end_episode(self, batch_size: int = 64) -> None:
         """Called by ``train`` after each episode: the exploration decays, resets or adapts.

@@ -49,6 +49,14 @@ class Hyperparameters:
     per_alpha: float = _field(0.6, "prioritized replay: how strongly priorities skew sampling, in [0, 1]")
     per_beta: float = _field(0.4, "prioritized replay: initial importance-weight exponent, annealed to 1")
     per_beta_steps: int = _field(100000, "prioritized replay: batches over which beta anneals to 1")
+    twin_critics: bool = _field(False, "TD3's clipped double-Q: two critics, the Bellman target takes the smaller "
+                                "of their target estimates (Fujimoto et al. 2018)")  # fmt: skip
+    target_policy_noise: float = _field(0.0, "TD3's target policy smoothing (TD3: 0.2): std of Gaussian noise on the "
+                                        "target action, as a fraction of the action half-range; 0: off")  # fmt: skip
+    target_noise_clip: float = _field(0.5, "that smoothing noise is clipped to +- this fraction of the half-range "
+                                      "(TD3: 0.5)")  # fmt: skip
+    policy_delay: int = _field(1, "TD3's delayed updates (TD3: 2): the actor and the target networks change every "
+                               "this many critic steps; 1: every step, as DDPG")  # fmt: skip
     jit_compile: bool = _field(True, "compile the update and the policy with XLA")
     seed: int | None = _field(None, "seed of weights, noise and replay sampling; None: drawn from numpy's "
                               "global generator, so keras.utils.set_random_seed(n) reproduces a run")  # fmt: skip
@@ -74,8 +82,23 @@ class Hyperparameters:
             problems.append(f"hidden_units needs at least one positive width, got {self.hidden_units}")
         if not (0.0 <= self.per_alpha <= 1.0 and 0.0 <= self.per_beta <= 1.0):
             problems.append(f"per_alpha and per_beta must be in [0, 1], got {self.per_alpha}, {self.per_beta}")
+        if self.target_policy_noise < 0 or self.target_noise_clip < 0:
+            problems.append(f"target_policy_noise and target_noise_clip must be >= 0, got {self.target_policy_noise}, "
+                            f"{self.target_noise_clip}")  # fmt: skip
+        if int(self.policy_delay) != self.policy_delay or self.policy_delay < 1:
+            problems.append(f"policy_delay must be an integer >= 1, got {self.policy_delay}")
         if problems:
             raise ValueError("; ".join(problems))
+
+    @property
+    def is_td3(self) -> bool:
+        """True when any of TD3's three changes is on."""
+        return self.twin_critics or self.target_policy_noise > 0 or self.policy_delay > 1
+
+    @classmethod
+    def td3(cls, **changes: Any) -> Hyperparameters:
+        """TD3 as its paper sets it: twin critics, smoothing 0.2 clipped at 0.5, policy delay 2."""
+        return cls(**{"twin_critics": True, "target_policy_noise": 0.2, "policy_delay": 2, **changes})
 
     @classmethod
     def names(cls) -> tuple[str, ...]:

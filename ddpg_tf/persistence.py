@@ -23,6 +23,7 @@ if TYPE_CHECKING:
 SAVE_FORMAT = "ddpg_tf-agent"
 SAVE_VERSION = 1
 OPTIMIZERS = ("actor_optimizer", "critic_optimizer")
+COUNTERS = ("critic_steps", "smoothing_seed")  # TD3's delay and smoothing-noise state
 
 
 def save_agent(agent: DDPGAgent, path: str | os.PathLike) -> Path:
@@ -36,6 +37,8 @@ def save_agent(agent: DDPGAgent, path: str | os.PathLike) -> Path:
     for name in OPTIMIZERS:
         for i, variable in enumerate(getattr(agent, name).variables):
             arrays[f"{name}/{i}"] = np.asarray(variable)
+    for name in COUNTERS:
+        arrays[f"counters/{name}"] = np.asarray(getattr(agent, name))
     np.savez(folder / "weights.npz", **arrays)
     np.savez(folder / "buffer.npz", **agent.buffer.state_dict())
     agent.actor.save(folder / "actor.keras")
@@ -83,6 +86,9 @@ def restore_agent(agent: DDPGAgent, path: str | os.PathLike, config: dict[str, A
             for name in OPTIMIZERS:
                 for i, variable in enumerate(getattr(agent, name).variables):
                     variable.assign(arrays[f"{name}/{i}"])
+            for name in COUNTERS:
+                if f"counters/{name}" in arrays:  # agents saved before TD3's options have none
+                    getattr(agent, name).assign(arrays[f"counters/{name}"])
         with np.load(folder / "buffer.npz") as buffer_state:
             agent.buffer.load_state_dict(dict(buffer_state))
     except (OSError, KeyError, ValueError, zipfile.BadZipFile) as error:
