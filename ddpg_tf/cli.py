@@ -76,6 +76,9 @@ def _parser() -> argparse.ArgumentParser:
     train.add_argument("--seed", type=int, default=None, help="seed for the agent and the environment")
     train.add_argument("--test-episodes", type=_count(0), default=5,
                        help="noise-free episodes after training (default: 5)")
+    train.add_argument("--eval-every", type=_count(1), default=None,
+                       help="every N episodes, noise-free evaluation episodes on a separate environment (default: off)")
+    train.add_argument("--eval-episodes", type=_count(1), default=5, help="episodes per evaluation (default: 5)")
     train.add_argument("--checkpoint-every", type=_count(0), default=0,
                        help="checkpoint to OUT/checkpoint every N episodes (and on Ctrl-C); 0: off (default)")
     train.add_argument("--resume", action="store_true",
@@ -167,6 +170,7 @@ def _run_train(args: argparse.Namespace) -> None:
     start = time.perf_counter()
     history = train(agent, env, args.episodes, args.max_steps, args.batch_size, seed=args.seed,
                     update_every=args.update_every, warmup_steps=args.warmup_steps, logdir=args.logdir,
+                    eval_every=args.eval_every, eval_episodes=args.eval_episodes,
                     progress=args.progress, **_checkpointing(args))  # fmt: skip
     train_seconds = time.perf_counter() - start
     plot_path = args.out / "ddpg_training.png"
@@ -181,7 +185,7 @@ def _run_train(args: argparse.Namespace) -> None:
         "env": args.env, "env_kwargs": args.env_kwargs, "episodes": args.episodes, "max_steps": args.max_steps,
         "batch_size": args.batch_size, "update_every": args.update_every, "warmup_steps": args.warmup_steps,
         "hyperparameters": agent.hyperparameters, "seed": args.seed, "train_seconds": train_seconds,
-        "train_rewards": history, "test_rewards": test_rewards,
+        "train_rewards": history, "evaluations": history.evaluations, "test_rewards": test_rewards,
     }  # fmt: skip
     (args.out / "results.json").write_text(json.dumps(summary, indent=2) + "\n")
     if test_rewards:

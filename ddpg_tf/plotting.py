@@ -27,6 +27,7 @@ def plot_rewards(
     path: str | os.PathLike | None = "ddpg_training.png",
     title: str = "DDPG Training on Pendulum-v1",
     window: int = 10,
+    evaluations: Sequence[dict] | None = None,
 ) -> Figure:
     """Reward per episode (x: Episode, y: Total Reward), saved to ``path`` unless it is None.
 
@@ -38,6 +39,9 @@ def plot_rewards(
     :param path: PNG file to write (the tutorial's ``ddpg_training.png``); ``None``: don't save.
     :param title: the figure's title (the tutorial's ``DDPG Training on Pendulum-v1``).
     :param window: episodes in the moving average drawn over the raw curve.
+    :param evaluations: noise-free evaluation records to draw beside the training
+        returns (mean and the range over their episodes); by default those that
+        ``train(..., eval_every=N)`` attached to ``history``, if any.
     """
     figure = Figure(figsize=(8, 4.5))
     axes = figure.subplots()
@@ -45,6 +49,13 @@ def plot_rewards(
     axes.plot(episodes, history, alpha=0.5, label="episode reward")
     if len(history):
         axes.plot(episodes, moving_average(history, window), linewidth=2, label=f"average of last {window}")
+    evaluations = getattr(history, "evaluations", None) if evaluations is None else evaluations
+    if evaluations:
+        at = [record["episode"] for record in evaluations]
+        axes.fill_between(at, [min(r["returns"]) for r in evaluations], [max(r["returns"]) for r in evaluations],
+                          color="tab:green", alpha=0.15, label="noise-free evaluation: range")  # fmt: skip
+        axes.plot(at, [r["mean"] for r in evaluations], "o-", color="tab:green", markersize=3,
+                  label=f"noise-free evaluation: mean of {len(evaluations[0]['returns'])}")  # fmt: skip
     axes.set_title(title)
     axes.set_xlabel("Episode")
     axes.set_ylabel("Total Reward")

@@ -96,6 +96,56 @@ class ProgressBarCallback(Callback):
         self.bar.close()
 
 
+class History(list):
+    """The return of every training episode (a plain list), with ``evaluations`` beside it.
+
+    ``evaluations`` holds one record per evaluation of ``train(..., eval_every=N)``:
+    ``episode`` (after which training episode, from 0), ``steps`` (environment steps
+    so far), ``returns`` (each noise-free episode's return) and ``mean``.
+    """
+
+    def __init__(self, rewards: Sequence[float] = (), evaluations: Sequence[dict[str, Any]] = ()) -> None:
+        super().__init__(rewards)
+        self.evaluations: list[dict[str, Any]] = list(evaluations)
+
+
+class Evaluation(Callback):
+    """Noise-free test episodes every ``every`` training episodes: what the policy itself scores.
+
+    The training curve is the return of noisy episodes; this is the curve Spinning Up
+    logs each epoch and Stable-Baselines3's ``EvalCallback`` records. It runs on an
+    environment of its own, from the same start states each time (``seed``, ``seed + 1``,
+    ...), so one evaluation compares with the next, and it takes nothing from the
+    training run's random streams: the training returns stay exactly as without it.
+    """
+
+    def __init__(self, agent: DDPGAgent, env: Any, every: int, episodes: int, seed: int,
+                 max_steps: int | None = None, records: Sequence[dict[str, Any]] = ()) -> None:  # fmt: skip
+        if every < 1 or episodes < 1:
+            raise ValueError(f"eval_every and eval_episodes must be >= 1, got {every} and {episodes}")
+        self.agent, self.env, self.every, self.episodes, self.seed = agent, env, every, episodes, seed
+        self.max_steps = max_steps
+        self.records: list[dict[str, Any]] = list(records)
+
+    def on_episode_end(self, episode: int, reward: float, info: dict[str, Any]) -> None:
+        if (episode + 1) % self.every == 0:
+            returns = test_agent(self.agent, self.env, self.episodes, self.max_steps, seed=self.seed, verbose=False)
+            record = {"episode": episode, "steps": info["steps"], "returns": returns, "mean": float(np.mean(returns))}
+            self.records.append(record)
+            info["evaluation"] = record
+        info["evaluations"] = self.records
+
+
+def evaluation_env(env: Any) -> Any:
+    """A separate instance of ``env`` for evaluation: made again from its spec (wrappers included)."""
+    import gymnasium as gym
+
+    spec = getattr(env, "spec", None)
+    if spec is None:
+        raise ValueError("eval_every needs eval_env= for an environment that gymnasium.make did not make")
+    return gym.make(spec)
+
+
 class Checkpointer(Callback):
     """Checkpoints the agent and the finished episodes every ``every`` episodes, at the end and on Ctrl-C."""
 
@@ -106,7 +156,8 @@ class Checkpointer(Callback):
         self.progress: dict[str, Any] = {"rewards": list(rewards), "total_steps": total_steps}  # where it starts
 
     def on_episode_end(self, episode: int, reward: float, info: dict[str, Any]) -> None:
-        self.progress = {"rewards": info["rewards"], "total_steps": info["steps"]}
+        self.progress = {"rewards": info["rewards"], "total_steps": info["steps"],
+                         "evaluations": info.get("evaluations", [])}  # fmt: skip
         if (episode + 1) % self.every == 0 or episode + 1 == self.num_episodes:
             save_checkpoint(self.agent, self.folder, self.progress)
 
@@ -138,7 +189,11 @@ def train(
     checkpoint_dir: str | os.PathLike | None = None,
     checkpoint_every: int = 10,
     resume: bool = False,
-) -> list[float]:
+    eval_every: int | None = None,
+    eval_episodes: int = 5,
+    eval_env: Any = None,
+    eval_seed: int | None = None,
+) -> History:
     """Train ``agent`` on ``env`` and return the total reward of each episode.
 
     :param agent: the agent to train (its sizes and bounds must fit ``env``).
@@ -167,6 +222,15 @@ def train(
         episodes, after the last one and on Ctrl-C.
     :param resume: continue from the checkpoint in ``checkpoint_dir``; the returned
         history then includes the earlier episodes.
+    :param eval_every: every this many training episodes, run ``eval_episodes``
+        noise-free episodes (see ``Evaluation``); ``None``: no evaluation.
+    :param eval_episodes: episodes per evaluation.
+    :param eval_env: the environment to evaluate on (default: a new instance made from
+        ``env``'s spec, so training and evaluation never share an episode).
+    :param eval_seed: evaluations start from seeds ``eval_seed``, ``eval_seed + 1``, ...
+        (default: ``50_000 + seed``, apart from training and from the test seeds the
+        package's benchmarks use, ``10_000 + seed``).
+    :return: each episode's return (a list), with ``.evaluations`` when ``eval_every`` is set.
     """
     if update_every < 1 or checkpoint_every < 1:
         raise ValueError(f"update_every and checkpoint_every must be >= 1, got {update_every}, {checkpoint_every}")
@@ -180,14 +244,22 @@ def train(
         env.action_space.seed(seed)
     rewards_history: list[float] = []
     total_steps = 0
+    saved_evaluations: list[dict[str, Any]] = []
     saved = load_checkpoint(agent, checkpoint_dir) if resume else None
     if saved is not None:
         rewards_history, total_steps = list(saved["rewards"]), int(saved["total_steps"])
+        saved_evaluations = list(saved.get("evaluations", []))
         if verbose:
             print(f"Resuming from {checkpoint_dir}: {len(rewards_history)} episodes done", flush=True)
     everyone: list[Callback] = [ProgressLines(log_every)] if verbose else []
     if progress if progress is not None else (verbose and progress_bar_wanted()):
         everyone.append(ProgressBarCallback(num_episodes, len(rewards_history), log_every))
+    evaluation = None
+    if eval_every is not None:
+        evaluation = Evaluation(agent, evaluation_env(env) if eval_env is None else eval_env, eval_every,
+                                eval_episodes, 50_000 + (seed or 0) if eval_seed is None else eval_seed,
+                                records=saved_evaluations)  # fmt: skip
+        everyone.append(evaluation)
     if logdir is not None:
         everyone.append(EpisodeLogger(agent, logdir, batch_size))
     if on_episode_end is not None:
@@ -243,7 +315,7 @@ def train(
     finally:
         for callback in everyone:
             callback.on_train_end(interrupted)
-    return rewards_history
+    return History(rewards_history, evaluation.records if evaluation is not None else ())
 
 
 class EpisodeLogger(Callback):
@@ -275,12 +347,13 @@ class EpisodeLogger(Callback):
             "train/critic_loss": info["critic_loss"],
             "train/actor_loss": info["actor_loss"],
             "train/mean_q": self.mean_q(),
+            "eval/return": info["evaluation"]["mean"] if "evaluation" in info else None,
             "explore/noise_stddev": self.agent.noise_stddev,
             "explore/env_steps": info["steps"],
         }
         with self.writer.as_default():
             for name, value in values.items():
-                if value is not None:
+                if value is not None and np.isfinite(value):
                     self.tf.summary.scalar(name, value, step=episode)
         self.writer.flush()
 
