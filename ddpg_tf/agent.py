@@ -161,11 +161,11 @@ class DDPGAgent:
 
     def _new_actor(self) -> Actor:
         actor = Actor(self.action_dim, self.action_high, self.action_low, self.config.hidden_units,
-                      self.config.layer_norm)  # fmt: skip
+                      self.config.layer_norm, self.config.final_layer_init)  # fmt: skip
         return build_actor(actor, self.state_dim)
 
     def _new_critic(self) -> Critic:
-        return Critic(self.config.hidden_units, self.config.layer_norm)
+        return Critic(self.config.hidden_units, self.config.layer_norm, self.config.final_layer_init)
 
     def _compiled_table(self) -> dict[str, tuple[Callable[..., Any], list[tf.TensorSpec]]]:
         """Every compiled function the agent calls, with the input signature it is traced for."""
@@ -329,6 +329,10 @@ class DDPGAgent:
             if weights is not None:  # importance sampling corrects prioritized replay's bias
                 squared_errors = weights * squared_errors
             critic_loss = tf.reduce_mean(squared_errors)
+            if self.config.critic_weight_decay > 0:  # the DDPG paper's L2 penalty on the critic's kernels
+                kernels = [v for v in self._critic_variables() if v.path.endswith("kernel")]
+                penalty = tf.add_n([tf.reduce_sum(tf.square(kernel)) for kernel in kernels])
+                critic_loss += self.config.critic_weight_decay * penalty
         critic_vars = self._critic_variables()
         self.critic_optimizer.apply_gradients(zip(tape.gradient(critic_loss, critic_vars), critic_vars))
 

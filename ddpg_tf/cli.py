@@ -10,7 +10,7 @@ import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
-from ddpg_tf.hyperparameters import Hyperparameters, describe, field_choices
+from ddpg_tf.hyperparameters import Hyperparameters, describe, field_choices, field_type
 
 PROG = "python -m ddpg_tf"
 
@@ -46,7 +46,7 @@ def _add_hyperparameter_flags(parser: argparse.ArgumentParser) -> None:
         elif field_choices(field.name):
             group.add_argument(flag, choices=field_choices(field.name), default=default, help=text)
         else:
-            group.add_argument(flag, type=type(default), default=default, help=text)
+            group.add_argument(flag, type=field_type(field.name), default=default, help=text)
 
 
 def _shown(value: object) -> str:

@@ -45,6 +45,11 @@ class Hyperparameters:
     buffer_capacity: int = _field(100000, "replay buffer size in transitions; the oldest are overwritten")
     hidden_units: tuple[int, ...] = _field((400, 300), "hidden layer widths of actor and critic (tutorial: 400 300)")
     layer_norm: bool = _field(False, "layer normalisation after each hidden Dense layer (Ba et al. 2016)")
+    final_layer_init: float | None = _field(None, "weights and biases of the actor's and the critic's output layers "
+                                            "drawn from U(-w, w) (the DDPG paper: 0.003); None: Keras' default "
+                                            "(Glorot uniform, zero bias), the tutorial's", type=float)  # fmt: skip
+    critic_weight_decay: float = _field(0.0, "L2 penalty on the critic's kernels, added to its loss (the DDPG paper: "
+                                        "0.01); 0: none, the tutorial's")  # fmt: skip
     prioritized_replay: bool = _field(False, "sample by TD error (Schaul et al. 2015) instead of uniformly")
     per_alpha: float = _field(0.6, "prioritized replay: how strongly priorities skew sampling, in [0, 1]")
     per_beta: float = _field(0.4, "prioritized replay: initial importance-weight exponent, annealed to 1")
@@ -82,6 +87,10 @@ class Hyperparameters:
             problems.append(f"hidden_units needs at least one positive width, got {self.hidden_units}")
         if not (0.0 <= self.per_alpha <= 1.0 and 0.0 <= self.per_beta <= 1.0):
             problems.append(f"per_alpha and per_beta must be in [0, 1], got {self.per_alpha}, {self.per_beta}")
+        if self.final_layer_init is not None and not self.final_layer_init > 0:
+            problems.append(f"final_layer_init must be > 0 or None, got {self.final_layer_init}")
+        if self.critic_weight_decay < 0:
+            problems.append(f"critic_weight_decay must be >= 0, got {self.critic_weight_decay}")
         if self.target_policy_noise < 0 or self.target_noise_clip < 0:
             problems.append(f"target_policy_noise and target_noise_clip must be >= 0, got {self.target_policy_noise}, "
                             f"{self.target_noise_clip}")  # fmt: skip
@@ -131,6 +140,12 @@ class Hyperparameters:
 def describe(name: str) -> str:
     """The one-line meaning of a hyperparameter, as ``--help`` prints it."""
     return next(field for field in dataclasses.fields(Hyperparameters) if field.name == name).metadata["help"]
+
+
+def field_type(name: str) -> type:
+    """The type a command-line value of this hyperparameter is read as."""
+    field = next(field for field in dataclasses.fields(Hyperparameters) if field.name == name)
+    return field.metadata.get("type") or type(Hyperparameters.defaults()[name])
 
 
 def field_choices(name: str) -> Sequence[str] | None:

@@ -31,6 +31,14 @@ def _hidden_stack(units: Sequence[int], layer_norm: bool, prefix: str) -> list[l
     return blocks
 
 
+def _output_initializers(width: float | None) -> dict[str, Any]:
+    """Dense keyword arguments for an output layer: U(-width, width) weights and biases, or Keras' default."""
+    if width is None:
+        return {}
+    return {"kernel_initializer": keras.initializers.RandomUniform(-width, width),
+            "bias_initializer": keras.initializers.RandomUniform(-width, width)}  # fmt: skip
+
+
 def _run(layers: Sequence[keras.layers.Layer], x: tf.Tensor) -> tf.Tensor:
     for layer in layers:
         x = layer(x)
@@ -50,6 +58,9 @@ class Actor(keras.Model):
     :param action_low: lower bound; ``None`` means ``-action_high`` (the tutorial's case).
     :param hidden_units: hidden layer widths (the tutorial's 400, 300).
     :param layer_norm: layer normalisation between each hidden Dense layer and its ReLU.
+    :param final_layer_init: draw the output layer's weights and biases from U(-w, w)
+        (the DDPG paper's 3e-3, so the first actions and Q values start near zero);
+        ``None``: Keras' default, as in the tutorial.
     """
 
     def __init__(
@@ -59,15 +70,18 @@ class Actor(keras.Model):
         action_low: Any = None,
         hidden_units: Sequence[int] = (400, 300),
         layer_norm: bool = False,
+        final_layer_init: float | None = None,
         **kwargs: Any,
     ) -> None:
         super().__init__(**kwargs)
+        self.final_layer_init = final_layer_init
         self.action_dim = int(action_dim)
         self.action_low, self.action_high = action_bounds(self.action_dim, action_high, action_low)
         self.hidden_units = tuple(int(u) for u in hidden_units)
         self.layer_norm = bool(layer_norm)
         self.blocks = _hidden_stack(self.hidden_units, self.layer_norm, "actor")
-        self.output_layer = keras.layers.Dense(self.action_dim, activation="tanh", name="actor_out")
+        self.output_layer = keras.layers.Dense(self.action_dim, activation="tanh", name="actor_out",
+                                               **_output_initializers(final_layer_init))  # fmt: skip
         self._scale = tf.constant((self.action_high - self.action_low) / 2.0)
         self._offset = tf.constant((self.action_high + self.action_low) / 2.0)
 
@@ -118,6 +132,7 @@ class Actor(keras.Model):
             action_low=self.action_low.tolist(),
             hidden_units=list(self.hidden_units),
             layer_norm=self.layer_norm,
+            final_layer_init=self.final_layer_init,
         )
         return config
 
@@ -151,10 +166,13 @@ class Critic(keras.Model):
     :param hidden_units: hidden layer widths; the first sees the state alone, the rest
         the state features and the action together (the tutorial's 400, 300).
     :param layer_norm: layer normalisation between each hidden Dense layer and its ReLU.
+    :param final_layer_init: output layer weights and biases from U(-w, w); ``None``: Keras' default.
     """
 
-    def __init__(self, hidden_units: Sequence[int] = (400, 300), layer_norm: bool = False, **kwargs: Any) -> None:
+    def __init__(self, hidden_units: Sequence[int] = (400, 300), layer_norm: bool = False,
+                 final_layer_init: float | None = None, **kwargs: Any) -> None:  # fmt: skip
         super().__init__(**kwargs)
+        self.final_layer_init = final_layer_init
         if len(hidden_units) < 1:
             raise ValueError("the critic needs at least one hidden layer before the action joins")
         self.hidden_units = tuple(int(u) for u in hidden_units)
@@ -162,7 +180,7 @@ class Critic(keras.Model):
         first, *rest = _hidden_stack(self.hidden_units, self.layer_norm, "critic")
         self.state_layers = first  # the state alone
         self.joint_layers = [layer for block in rest for layer in block]  # state features and action together
-        self.output_layer = keras.layers.Dense(1, name="critic_out")
+        self.output_layer = keras.layers.Dense(1, name="critic_out", **_output_initializers(final_layer_init))
 
     def call(self, states: tf.Tensor, actions: tf.Tensor) -> tf.Tensor:
         x = _run(self.state_layers, states)
@@ -171,7 +189,8 @@ class Critic(keras.Model):
 
     def get_config(self) -> dict[str, Any]:
         config = super().get_config()
-        config.update(hidden_units=list(self.hidden_units), layer_norm=self.layer_norm)
+        config.update(hidden_units=list(self.hidden_units), layer_norm=self.layer_norm,
+                      final_layer_init=self.final_layer_init)  # fmt: skip
         return config
 
 
