@@ -65,13 +65,30 @@ SETTINGS: dict[str, dict[str, Any]] = {
     },
 }  # fmt: skip
 
+# The algorithms compared at each task's settings: DDPG as above, and TD3 (its three
+# changes on top, as its paper sets them). Published TD3 figures of rl-baselines3-zoo,
+# for the tasks that have one.
+ALGORITHMS: dict[str, dict[str, Any]] = {
+    "DDPG": {},
+    "TD3": {"twin_critics": True, "target_policy_noise": 0.2, "target_noise_clip": 0.5, "policy_delay": 2},
+}
+ZOO_TD3 = {
+    "LunarLander-v3": {"mean": 207, "std": 68, "steps": 300_000},
+    "BipedalWalker-v3": {"mean": 306, "std": 57, "steps": 1_000_000},
+}
 
-def run(env_id: str, seed: int, test_episodes: int) -> dict[str, Any]:
+
+def algorithm_of(record: dict[str, Any]) -> str:
+    return record.get("algorithm", "DDPG")  # runs from before the TD3 rows are DDPG's
+
+
+def run(env_id: str, seed: int, test_episodes: int, algorithm: str = "DDPG") -> dict[str, Any]:
     setting = SETTINGS[env_id]
-    outcome = train_and_test(env_id, seed, hyperparameters=setting["agent"], env_kwargs=setting["env_kwargs"],
+    hyperparameters = {**setting["agent"], **ALGORITHMS[algorithm]}
+    outcome = train_and_test(env_id, seed, hyperparameters=hyperparameters, env_kwargs=setting["env_kwargs"],
                              max_total_steps=setting["steps"], warmup_steps=setting["warmup_steps"],
                              test_episodes=test_episodes, update_every=UPDATE_EVERY, batch_size=BATCH_SIZE)  # fmt: skip
-    return {"env": env_id, "seed": seed, "train_seconds": outcome["train_seconds"],
+    return {"env": env_id, "algorithm": algorithm, "seed": seed, "train_seconds": outcome["train_seconds"],
             "episodes": len(outcome["train_rewards"]), "steps": outcome["curve_steps"][-1],
             "curve_steps": outcome["curve_steps"], "train_rewards": outcome["train_rewards"],
             "test_rewards": outcome["test_rewards"], "test_mean": outcome["final_return"]}  # fmt: skip
@@ -79,24 +96,26 @@ def run(env_id: str, seed: int, test_episodes: int) -> dict[str, Any]:
 
 def table(runs: list[dict[str, Any]]) -> str:
     lines = [
-        "| environment | seeds | final test return, mean ± std over seeds (each: 10 episodes) | per seed "
-        "| our budget | wall time per seed | rl-zoo DDPG (its budget) |",
-        "|---|---|---|---|---|---|---|",
+        "| environment | algorithm | seeds | final test return, mean ± std over seeds (each: 10 episodes) "
+        "| per seed | our budget | wall time per seed | rl-zoo, same algorithm (its budget) |",
+        "|---|---|---|---|---|---|---|---|",
     ]
     for env_id, setting in SETTINGS.items():
-        mine = [r for r in runs if r["env"] == env_id]
-        if not mine:
-            continue
-        means = np.array([r["test_mean"] for r in mine])
-        zoo = setting["zoo"]
-        zoo_text = "not published"
-        if zoo is not None:
-            spread = f" ± {zoo['std']:g}" if zoo["std"] is not None else ""
-            zoo_text = f"{zoo['mean']:g}{spread} ({zoo['steps'] // 1000}k steps)"
-        per_seed = ", ".join(f"{m:.1f}" for m in means)
-        seconds = np.mean([r["train_seconds"] for r in mine])
-        lines.append(f"| {env_id} | {len(mine)} | {means.mean():.1f} ± {means.std():.1f} | {per_seed} "
-                     f"| {setting['steps'] // 1000}k steps | {seconds:.0f} s | {zoo_text} |")  # fmt: skip
+        for algorithm in ALGORITHMS:
+            mine = [r for r in runs if r["env"] == env_id and algorithm_of(r) == algorithm]
+            if not mine:
+                continue
+            means = np.array([r["test_mean"] for r in mine])
+            zoo = setting["zoo"] if algorithm == "DDPG" else ZOO_TD3.get(env_id)
+            zoo_text = "not published"
+            if zoo is not None:
+                spread = f" ± {zoo['std']:g}" if zoo["std"] is not None else ""
+                zoo_text = f"{zoo['mean']:g}{spread} ({zoo['steps'] // 1000}k steps)"
+            per_seed = ", ".join(f"{m:.1f}" for m in means)
+            seconds = np.mean([r["train_seconds"] for r in mine])
+            budget = f"{setting['steps'] // 1000}k steps"
+            lines.append(f"| {env_id} | {algorithm} | {len(mine)} | {means.mean():.1f} ± {means.std():.1f} "
+                         f"| {per_seed} | {budget} | {seconds:.0f} s | {zoo_text} |")  # fmt: skip
     return "\n".join(lines)
 
 
@@ -112,7 +131,9 @@ def plot(runs: list[dict[str, Any]], path: Path) -> None:
         for r in (r for r in runs if r["env"] == env_id):
             window = min(10, len(r["train_rewards"]))
             smoothed = moving_average(r["train_rewards"], window)
-            axes.plot(np.array(r["curve_steps"]) / 1000, smoothed, label=f"seed {r['seed']}")
+            algorithm = algorithm_of(r)
+            axes.plot(np.array(r["curve_steps"]) / 1000, smoothed, "-" if algorithm == "DDPG" else "--",
+                      label=f"{algorithm} seed {r['seed']}")  # fmt: skip
         zoo = SETTINGS[env_id]["zoo"]
         if zoo is not None:
             axes.axhline(zoo["mean"], color="grey", linestyle="--", label=f"rl-zoo at {zoo['steps'] // 1000}k")
@@ -121,7 +142,9 @@ def plot(runs: list[dict[str, Any]], path: Path) -> None:
         axes.set_ylabel("Episode return (avg of 10)")
         axes.grid(alpha=0.3)
         axes.legend(fontsize=7)
-    figure.suptitle("DDPG training curves (ddpg_tf, settings in benchmarks/environments.py)", fontsize=11)
+    shown = sorted({algorithm_of(r) for r in runs})
+    figure.suptitle(f"{' and '.join(shown)} training curves (ddpg_tf, settings in benchmarks/environments.py)",
+                    fontsize=11)  # fmt: skip
     figure.tight_layout()
     figure.savefig(path, dpi=90)
 
@@ -130,6 +153,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--envs", nargs="+", default=list(SETTINGS), choices=list(SETTINGS))
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
+    parser.add_argument("--algorithms", nargs="+", default=["DDPG"], choices=list(ALGORITHMS))
     parser.add_argument("--test-episodes", type=int, default=10)
     parser.add_argument("--json", type=Path, default=Path("benchmarks/results/environments.json"))
     parser.add_argument("--table", action="store_true", help="only redraw the table and plot from --json")
@@ -137,17 +161,18 @@ def main() -> None:
     results = json.loads(args.json.read_text()) if args.json.exists() else {"runs": []}
     results["machine"] = f"{platform.machine()}, {os.cpu_count()} cores"
     results["settings"] = {"update_every": UPDATE_EVERY, "batch_size": BATCH_SIZE, "per_env": SETTINGS}
-    done = {(r["env"], r["seed"]) for r in results["runs"]}
-    for env_id in [] if args.table else args.envs:
-        for seed in args.seeds:
-            if (env_id, seed) in done:
-                continue
-            print(f"--- {env_id}, seed {seed}, {SETTINGS[env_id]['steps']} steps ---", flush=True)
-            outcome = run(env_id, seed, args.test_episodes)
-            print(f"test mean {outcome['test_mean']:.1f} after {outcome['train_seconds']:.0f} s", flush=True)
-            results["runs"].append(outcome)
-            args.json.parent.mkdir(parents=True, exist_ok=True)
-            args.json.write_text(json.dumps(results, indent=1))
+    results["settings"]["algorithms"] = ALGORITHMS
+    done = {(r["env"], algorithm_of(r), r["seed"]) for r in results["runs"]}
+    todo = [] if args.table else [(e, a, s) for e in args.envs for a in args.algorithms for s in args.seeds]
+    for env_id, algorithm, seed in todo:
+        if (env_id, algorithm, seed) in done:
+            continue
+        print(f"--- {env_id}, {algorithm}, seed {seed}, {SETTINGS[env_id]['steps']} steps ---", flush=True)
+        outcome = run(env_id, seed, args.test_episodes, algorithm)
+        print(f"test mean {outcome['test_mean']:.1f} after {outcome['train_seconds']:.0f} s", flush=True)
+        results["runs"].append(outcome)
+        args.json.parent.mkdir(parents=True, exist_ok=True)
+        args.json.write_text(json.dumps(results, indent=1))
     args.json.write_text(json.dumps(results, indent=1))
     plot(results["runs"], args.json.with_suffix(".png"))
     print(table(results["runs"]))
