@@ -179,9 +179,8 @@ class DDPGAgent:
             # prioritized replay: importance weights in, TD errors out
             "learn_weighted": (self._learn_weighted_steps_graph, [batches, rates, weights]),
         }
-        perturbed = getattr(self.noise, "perturbed_actor", None)
-        if perturbed is not None:
-            table["perturbed_policy"] = (perturbed.call, [states])
+        if self.perturbed_actor is not None:
+            table["perturbed_policy"] = (self.perturbed_actor.call, [states])
         return table
 
     @property
@@ -198,9 +197,8 @@ class DDPGAgent:
         models = {name: getattr(self, name) for name in NETWORKS}
         if self.critic_2 is not None:
             models["critic_2"], models["target_critic_2"] = self.critic_2, self.target_critic_2
-        perturbed = getattr(self.noise, "perturbed_actor", None)
-        if perturbed is not None:
-            models["perturbed_actor"] = perturbed
+        if self.perturbed_actor is not None:
+            models["perturbed_actor"] = self.perturbed_actor
         return models
 
     @property
