@@ -37,4 +37,10 @@ class ProgressBar:
         self._bar.update(1)
 
     def close(self) -> None:
+        """Finish the bar, and flush: tqdm ends it with a newline it leaves unflushed.
+
+        In a Jupyter kernel stderr is sent on its own schedule, so that newline would
+        arrive after the next ``print`` and show as an empty stderr block below it.
+        """
         self._bar.close()
+        sys.stderr.flush()

@@ -30,3 +30,49 @@ def test_only_the_last_redraw_of_a_progress_bar_is_kept_in_a_cell():
         ("stdout", "Episode 0, Avg Reward: -1.00\n"), ("stdout", "Episode 10, Avg Reward: -0.50\n"),
         ("stderr", "100%|##| 20/20"), ("stderr", "a warning\n"),
     ]  # fmt: skip
+
+
+def test_blank_stream_outputs_are_dropped_but_a_printed_blank_line_stays():
+    import nbformat
+    from execute_notebooks import drop_blank_streams
+
+    def stream(name, text):
+        return nbformat.v4.new_output("stream", name=name, text=text)
+
+    # What notebook 05 saved: the bar, the next print, then the bar's closing newline on its own.
+    cell = nbformat.v4.new_code_cell("train(...)")
+    cell.outputs = [stream("stderr", "100%|##| 200/200"), stream("stdout", "\n200 episodes\n"), stream("stderr", "\n"),
+                    stream("stderr", " \t\n"), stream("stdout", ""), stream("stdout", "\n"),
+                    nbformat.v4.new_output("execute_result", data={"text/plain": "''"}, execution_count=1)]  # fmt: skip
+    notebook = nbformat.v4.new_notebook(cells=[nbformat.v4.new_markdown_cell("# t"), cell])
+    drop_blank_streams(notebook)
+    assert [(o.output_type, o.get("name"), o.get("text")) for o in notebook.cells[1].outputs] == [
+        ("stream", "stderr", "100%|##| 200/200"), ("stream", "stdout", "\n200 episodes\n"),
+        ("stream", "stdout", "\n"), ("execute_result", None, None),
+    ]  # fmt: skip
+
+
+def test_a_closed_progress_bar_sends_its_last_newline_before_the_next_print(monkeypatch):
+    """tqdm leaves its closing newline unflushed; in a kernel it then arrives after the next print."""
+    import io
+
+    from ddpg_tf.progress import ProgressBar
+
+    class Recorder(io.StringIO):
+        """A stream that remembers what had been flushed when."""
+
+        def __init__(self):
+            super().__init__()
+            self.flushed = []
+
+        def flush(self):
+            self.flushed.append(self.getvalue())
+
+    recorder = Recorder()
+    monkeypatch.setattr(sys, "stderr", recorder)
+    bar = ProgressBar(2)
+    bar.update([-1.0], 10)
+    bar.update([-1.0, -2.0], 20)
+    bar.close()
+    assert "2/2" in recorder.getvalue() and recorder.getvalue().endswith("\n")
+    assert recorder.flushed[-1] == recorder.getvalue()  # everything, the newline included, was flushed

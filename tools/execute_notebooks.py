@@ -48,6 +48,19 @@ def tidy_progress_bars(notebook: nbformat.NotebookNode) -> None:
             cell["outputs"] = [o for i, o in enumerate(outputs) if i not in superseded]
 
 
+def drop_blank_streams(notebook: nbformat.NotebookNode) -> None:
+    """Remove stream outputs that show nothing but would still draw a band.
+
+    An empty stream, or stderr holding only whitespace (a progress bar's closing
+    newline), is an empty pink block in JupyterLab. Whitespace on stdout stays: a
+    ``print()`` of a blank line is meant.
+    """
+    for cell in notebook.cells:
+        if "outputs" in cell:
+            cell["outputs"] = [o for o in cell["outputs"] if not (o.get("output_type") == "stream" and (
+                o["text"] == "" or (o.get("name") == "stderr" and not o["text"].strip())))]  # fmt: skip
+
+
 def execute(script: Path, timeout: int) -> float:
     notebook = jupytext.read(script)
     notebook.metadata["kernelspec"] = KERNELSPEC
@@ -57,6 +70,7 @@ def execute(script: Path, timeout: int) -> float:
     )
     client.execute()
     tidy_progress_bars(notebook)
+    drop_blank_streams(notebook)
     jupytext.write(notebook, script.with_suffix(".ipynb"))
     return time.perf_counter() - start
 
