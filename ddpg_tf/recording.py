@@ -13,6 +13,21 @@ from ddpg_tf.agent import DDPGAgent
 from ddpg_tf.training import episode_limit
 
 
+def render_off_screen_when_headless() -> None:
+    """Let pygame (gymnasium's classic-control and Box2D renderers) start quietly without a display.
+
+    ``render_mode="rgb_array"`` draws off-screen, yet ``pygame.init()`` still starts
+    SDL's video drivers; with no display, its Wayland driver prints ``error:
+    XDG_RUNTIME_DIR is invalid or not set in the environment.`` straight to stderr.
+    SDL's ``dummy`` driver renders the same frames without looking for a display.
+    Only where there is none (no ``DISPLAY``, no ``WAYLAND_DISPLAY``, so no window
+    could open anyway), only if ``SDL_VIDEODRIVER`` is unset, and effective only
+    before pygame's video starts (SDL reads the setting then).
+    """
+    if not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+        os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
+
+
 def record_episode(
     agent: DDPGAgent,
     env: Any,
@@ -41,6 +56,7 @@ def record_episode(
     if every < 1 or fps < 1:
         raise ValueError(f"need every >= 1 and fps >= 1, got every={every}, fps={fps}")
     max_steps = episode_limit(env, max_steps)
+    render_off_screen_when_headless()
     state, _ = env.reset(seed=seed)
     frames = [env.render()]
     total = 0.0

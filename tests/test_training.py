@@ -1,5 +1,6 @@
 import io
 import json
+import os
 import re
 import subprocess
 import sys
@@ -73,8 +74,16 @@ def test_command_line_trains_saves_and_tests(tmp_path):
     out = tmp_path / "run"
     command = [sys.executable, "-m", "ddpg_tf", "train", "--episodes", "2", "--max-steps", "40",
                "--test-episodes", "1", "--seed", "0", "--out", str(out)]  # fmt: skip
-    result = subprocess.run(command, cwd=ROOT, capture_output=True, text=True, timeout=300)
+    # As on a fresh headless machine: no display, no XDG_RUNTIME_DIR, none of TensorFlow's log settings.
+    unset = {"DISPLAY", "WAYLAND_DISPLAY", "XDG_RUNTIME_DIR", "SDL_VIDEODRIVER", "TF_CPP_MIN_LOG_LEVEL",
+             "DDPG_TF_STARTUP_LOG"}  # fmt: skip
+    env = {name: value for name, value in os.environ.items() if name not in unset}
+    result = subprocess.run(command, cwd=ROOT, env=env, capture_output=True, text=True, timeout=300)
     assert result.returncode == 0, result.stderr
+    # Nothing that looks like an error: TensorFlow's start-up block, XLA's lines, SDL's complaint while rendering.
+    for noise in ("absl::InitializeLog", "oneDNN custom operations", "cpu_feature_guard", "XLA service",
+                  "Compiled cluster using XLA", "XDG_RUNTIME_DIR"):  # fmt: skip
+        assert noise not in result.stderr, result.stderr
     assert "Episode 0, Avg Reward:" in result.stdout and "Test Episode 1, Total Reward:" in result.stdout
     assert (out / "ddpg_training.png").is_file() and (out / "agent" / "config.json").is_file()
     # Beside the plot: a noise-free episode, every 2nd of its 41 frames (Pillow merges identical ones).
