@@ -76,3 +76,15 @@ def test_a_closed_progress_bar_sends_its_last_newline_before_the_next_print(monk
     bar.close()
     assert "2/2" in recorder.getvalue() and recorder.getvalue().endswith("\n")
     assert recorder.flushed[-1] == recorder.getvalue()  # everything, the newline included, was flushed
+
+
+def test_make_lab_opens_python_files_as_notebooks_and_passes_options_on():
+    """The JupyterLab default kept in the repository, and the Makefile pointing JupyterLab at it."""
+    import json
+    import re
+
+    root = Path(__file__).resolve().parent.parent
+    overrides = json.loads((root / ".jupyterlab" / "settings" / "overrides.json").read_text())
+    assert overrides["@jupyterlab/docmanager-extension:plugin"]["defaultViewers"]["python"] == "Jupytext Notebook"
+    recipe = re.search(r"^lab:.*?(?=^\S|\Z)", (root / "Makefile").read_text(), re.MULTILINE | re.DOTALL).group()
+    assert '--LabApp.app_settings_dir="$(CURDIR)/.jupyterlab/settings"' in recipe and "$(ARGS)" in recipe
