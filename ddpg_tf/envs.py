@@ -7,8 +7,10 @@ readable gymnasium 1.x environments with those states and actions, built so that
 good policy must *react* to what it observes: a fixed action does measurably worse.
 
 Both report observations in physical units (degrees, kW, metres, m/s) with finite
-bounds, so ``gymnasium.wrappers.RescaleObservation(env, -1.0, 1.0)`` can map them
-onto the small range neural networks prefer.
+float32 bounds, so ``gymnasium.wrappers.RescaleObservation`` can map them onto the
+small range neural networks prefer; ``rescale_observations`` does that with float32
+target bounds (plain Python floats there make gymnasium warn that it lowered their
+precision).
 
 Importing this module registers ``ddpg_tf/DataCentreCooling-v0`` and
 ``ddpg_tf/VehicleControl-v0`` for ``gymnasium.make``.
@@ -22,6 +24,7 @@ from typing import Any
 import gymnasium
 import numpy as np
 from gymnasium import spaces
+from gymnasium.wrappers import RescaleObservation
 
 DATA_CENTRE_ID = "ddpg_tf/DataCentreCooling-v0"
 VEHICLE_ID = "ddpg_tf/VehicleControl-v0"
@@ -45,6 +48,19 @@ def _check_action(action: Any, space: spaces.Box) -> np.ndarray:
     return np.clip(array, space.low, space.high)
 
 
+def rescale_observations(env: gymnasium.Env, low: float = -1.0, high: float = 1.0) -> RescaleObservation:
+    """``env`` with every observation component mapped linearly from its bounds onto ``[low, high]``.
+
+    The target bounds are built in the observation space's own dtype: given Python
+    floats, ``RescaleObservation`` makes float64 arrays and gymnasium then warns that
+    their precision was lowered to the space's float32.
+    """
+    space = env.observation_space
+    if not isinstance(space, spaces.Box) or not np.all(np.isfinite(space.low) & np.isfinite(space.high)):
+        raise ValueError(f"rescaling needs a Box observation space with finite bounds, got {space}")
+    return RescaleObservation(env, np.full(space.shape, low, space.dtype), np.full(space.shape, high, space.dtype))
+
+
 class DataCentreCoolingEnv(gymnasium.Env):
     """Keep a server room in its temperature band while using as little power as possible.
 
@@ -54,7 +70,9 @@ class DataCentreCoolingEnv(gymnasium.Env):
     Observation (physical units, float32):
         0 temperature (deg F, starts at 75.0), 1 power use of the cooling plant (kW,
         starts at 100.0), 2 IT heat load (kW), 3 outside temperature (deg F),
-        4-5 sin and cos of the time of day.
+        4-5 sin and cos of the time of day, 6-7 the fan speed and cooling power now in
+        force (the previous action; ``START_SETTINGS`` after a reset), which the
+        switching cost depends on.
     Action: ``[fan_speed, cooling_power]``, each in ``[0, 1]``.
 
     Dynamics, per step:
@@ -67,8 +85,16 @@ class DataCentreCoolingEnv(gymnasium.Env):
     it delivers grows only linearly, so the cheapest way to remove a given amount of heat
     depends on the load: a policy that adapts beats every fixed setting.
 
-    Reward: ``-(power / 100) - comfort_weight * excess**2`` where ``excess`` is how far
-    (deg F) the temperature is outside ``target +/- comfort_half_width``.
+    Reward per step: ``-(power / 100) - comfort_weight * excess
+    - switching_cost * (|fan - previous_fan| + |cooling - previous_cooling|)``, where
+    ``excess`` is how far (deg F) the temperature is outside ``target +/-
+    comfort_half_width``. The unit of reward is 100 kW for one 15-minute step (25 kWh),
+    so ``comfort_weight`` is in reward units per deg F and ``switching_cost`` in reward
+    units per full-range change of one setting: the default 0.5 charges a swing of the
+    fan from off to full as much as 50 kW for a quarter of an hour (12.5 kWh) of wear.
+    Without it (``switching_cost=0``) nothing in the reward tells a controller that
+    cycling fans and chillers every quarter of an hour is bad, and DDPG learns to do
+    exactly that.
 
     The episode never terminates; ``gymnasium.make`` cuts it after 200 steps
     (``truncated``), a time limit rather than a failure.
@@ -79,6 +105,7 @@ class DataCentreCoolingEnv(gymnasium.Env):
     STEPS_PER_DAY = 96
     START_TEMPERATURE = 75.0
     START_POWER = 100.0
+    START_SETTINGS = (0.5, 0.5)  # fan speed and cooling power in force before the first step
     NOMINAL_LOAD = 100.0
 
     def __init__(
@@ -94,6 +121,7 @@ class DataCentreCoolingEnv(gymnasium.Env):
         cooling_cost: float = 100.0,
         load_amplitude: float = 0.35,
         load_noise: float = 0.03,
+        switching_cost: float = 0.5,
     ) -> None:
         positive = dict(comfort_half_width=comfort_half_width, heat_gain=heat_gain, cooling_gain=cooling_gain,
                         fan_cost=fan_cost, cooling_cost=cooling_cost)  # fmt: skip
@@ -101,7 +129,7 @@ class DataCentreCoolingEnv(gymnasium.Env):
             if not (math.isfinite(value) and value > 0):
                 raise ValueError(f"{name} must be a positive finite number, got {value}")
         for name, value in dict(comfort_weight=comfort_weight, leak=leak, base_power=base_power,
-                                load_noise=load_noise).items():  # fmt: skip
+                                load_noise=load_noise, switching_cost=switching_cost).items():  # fmt: skip
             if not (math.isfinite(value) and value >= 0):
                 raise ValueError(f"{name} must be a non-negative finite number, got {value}")
         if not 0.0 <= load_amplitude < 1.0:
@@ -123,17 +151,20 @@ class DataCentreCoolingEnv(gymnasium.Env):
         self.cooling_cost = float(cooling_cost)
         self.load_amplitude = float(load_amplitude)
         self.load_noise = float(load_noise)
+        self.switching_cost = float(switching_cost)
 
         self.action_space = spaces.Box(low=np.zeros(2, np.float32), high=np.ones(2, np.float32), dtype=np.float32)
         # Finite bounds: the state is clipped into them, and RescaleObservation can use them.
-        self.obs_low = np.array([40.0, 0.0, 0.0, 40.0, -1.0, -1.0], dtype=np.float32)
-        self.obs_high = np.array([130.0, 2.5 * (base_power + fan_cost + cooling_cost), 250.0, 120.0, 1.0, 1.0],
-                                 dtype=np.float32)  # fmt: skip
+        self.obs_low = np.array([40.0, 0.0, 0.0, 40.0, -1.0, -1.0, 0.0, 0.0], dtype=np.float32)
+        max_power = 2.5 * (base_power + fan_cost + cooling_cost)
+        self.obs_high = np.array([130.0, max_power, 250.0, 120.0, 1.0, 1.0, 1.0, 1.0], dtype=np.float32)
         self.observation_space = spaces.Box(self.obs_low, self.obs_high, dtype=np.float32)
 
         self.temperature = self.START_TEMPERATURE
         self.power = self.START_POWER
+        self.settings = np.array(self.START_SETTINGS, dtype=np.float64)
         self.step_count = 0
+        self._last_switching = 0.0
         self._load_mean = self.NOMINAL_LOAD
         self._load_phase = 0.0
         self._load_wobble = 0.0
@@ -165,7 +196,7 @@ class DataCentreCoolingEnv(gymnasium.Env):
         phase = self._phase()
         obs = np.array(
             [self.temperature, self.power, self.it_load(), self.outside_temperature(),
-             math.sin(phase), math.cos(phase)],  # fmt: skip
+             math.sin(phase), math.cos(phase), self.settings[0], self.settings[1]],  # fmt: skip
             dtype=np.float32,
         )
         return np.clip(obs, self.obs_low, self.obs_high)
@@ -177,6 +208,7 @@ class DataCentreCoolingEnv(gymnasium.Env):
             "it_load": self.it_load(),
             "outside_temperature": self.outside_temperature(),
             "in_comfort_band": float(abs(self.temperature - self.target_temperature) <= self.comfort_half_width),
+            "switching": self._last_switching,
         }
 
     # --- gymnasium API ---
@@ -186,6 +218,8 @@ class DataCentreCoolingEnv(gymnasium.Env):
         self.step_count = 0
         self.temperature = self.START_TEMPERATURE
         self.power = self.START_POWER
+        self.settings = np.array(self.START_SETTINGS, dtype=np.float64)
+        self._last_switching = 0.0
         self._load_mean = float(rng.uniform(80.0, 120.0))
         self._load_phase = float(rng.uniform(0.0, 2.0 * math.pi))
         self._load_wobble = 0.0
@@ -194,7 +228,11 @@ class DataCentreCoolingEnv(gymnasium.Env):
         return self._obs(), self._info()
 
     def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict]:
-        fan, cooling = _check_action(action, self.action_space)
+        settings = _check_action(action, self.action_space)
+        fan, cooling = settings
+        # Total change of the two settings (each as a fraction of its range): the wear of cycling.
+        self._last_switching = float(np.abs(settings - self.settings).sum())
+        self.settings = settings
         outside = self.outside_temperature()
         heat = self.heat_gain * self.it_load() / self.NOMINAL_LOAD
         removed = self.cooling_gain * cooling * fan
@@ -203,7 +241,7 @@ class DataCentreCoolingEnv(gymnasium.Env):
         self.power = float(self.plant_power(fan, cooling, outside))
 
         excess = max(0.0, abs(self.temperature - self.target_temperature) - self.comfort_half_width)
-        reward = -self.power / 100.0 - self.comfort_weight * excess
+        reward = -self.power / 100.0 - self.comfort_weight * excess - self.switching_cost * self._last_switching
 
         self.step_count += 1
         # Slow random wobble of the load (an AR(1) process) so no two days are alike.

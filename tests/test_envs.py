@@ -3,13 +3,21 @@
 from __future__ import annotations
 
 import warnings
+from types import SimpleNamespace
 
 import gymnasium as gym
 import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
 
-from ddpg_tf.envs import DATA_CENTRE_ID, VEHICLE_ID, DataCentreCoolingEnv, VehicleControlEnv, register_envs
+from ddpg_tf.envs import (
+    DATA_CENTRE_ID,
+    VEHICLE_ID,
+    DataCentreCoolingEnv,
+    VehicleControlEnv,
+    register_envs,
+    rescale_observations,
+)
 
 ENVS = {"cooling": (DataCentreCoolingEnv, DATA_CENTRE_ID), "vehicle": (VehicleControlEnv, VEHICLE_ID)}
 
@@ -97,13 +105,72 @@ def test_more_fan_gives_higher_power_and_more_airflow():
 def test_cooling_reward_trades_temperature_against_power():
     env = DataCentreCoolingEnv()
     env.reset(seed=0)
-    env.temperature = 72.0  # at the target: only power costs
+    env.temperature = 72.0  # at the target, settings unchanged: only power costs
+    env.settings = np.array([0.6, 0.4])
     _, reward, *_ = env.step(np.array([0.6, 0.4], np.float32))
     assert abs(env.temperature - 72.0) < 3.0
     assert reward == pytest.approx(-env.power / 100.0)
     env.temperature = 90.0  # far too hot: 15 deg F or so outside the band
     _, hot_reward, *_ = env.step(np.array([0.0, 0.0], np.float32))
     assert hot_reward < -env.power / 100.0 - 5.0
+
+
+def test_switching_costs_the_change_of_both_settings():
+    env = DataCentreCoolingEnv(switching_cost=0.5)
+    env.reset(seed=4)
+    env.step(np.array([0.6, 0.4], np.float32))
+    env.temperature = 72.0  # stays inside the comfort band: only power and switching cost
+    obs, reward, *_, info = env.step(np.array([0.9, 0.1], np.float32))
+    assert info["switching"] == pytest.approx(0.6)
+    np.testing.assert_allclose(obs[6:], [0.9, 0.1], atol=1e-6)  # the settings in force are observed
+    assert reward == pytest.approx(-env.power / 100.0 - 0.5 * 0.6)
+    *_, info = env.step(np.array([0.9, 0.1], np.float32))
+    assert info["switching"] == 0.0
+
+
+def test_the_first_step_switches_from_the_start_settings():
+    env = DataCentreCoolingEnv(switching_cost=1.0)
+    obs, _ = env.reset(seed=0)
+    np.testing.assert_array_equal(obs[6:], DataCentreCoolingEnv.START_SETTINGS)
+    *_, info = env.step(np.array([1.0, 0.0], np.float32))
+    assert info["switching"] == pytest.approx(1.0)
+
+
+def test_with_the_default_switching_cost_steady_settings_beat_flipping_ones():
+    """Flipping between two settings scores worse than holding their mean; without the cost it need not."""
+
+    def total(env, actions):
+        env.reset(seed=5)
+        return sum(env.step(np.asarray(action, np.float32))[1] for action in actions)
+
+    flipping = [[1.0, 1.0], [0.4, 0.4]] * 100
+    steady = [[0.7, 0.7]] * 200
+    default = DataCentreCoolingEnv()
+    assert default.switching_cost > 0
+    assert total(default, steady) > total(default, flipping) + 50
+    free = DataCentreCoolingEnv(switching_cost=0.0)
+    assert total(free, flipping) - total(free, steady) > total(default, flipping) - total(default, steady) + 50
+
+
+def test_rescaled_observations_lie_in_float32_bounds_without_a_warning():
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        for _, env_id in ENVS.values():
+            env = rescale_observations(gym.make(env_id))
+            assert env.observation_space.low.dtype == np.float32
+            np.testing.assert_array_equal(env.observation_space.low, -1.0)
+            np.testing.assert_array_equal(env.observation_space.high, 1.0)
+            obs, _ = env.reset(seed=0)
+            raw = env.unwrapped._obs()
+            span = env.unwrapped.obs_high - env.unwrapped.obs_low
+            np.testing.assert_allclose(obs, 2 * (raw - env.unwrapped.obs_low) / span - 1, atol=1e-5)
+            assert obs.dtype == np.float32 and env.observation_space.contains(obs)
+
+
+def test_rescaling_refuses_unbounded_observations():
+    for space in (gym.spaces.Box(-np.inf, np.inf, (2,), np.float32), gym.spaces.Discrete(3)):
+        with pytest.raises(ValueError, match="finite bounds"):
+            rescale_observations(SimpleNamespace(observation_space=space))
 
 
 def test_braking_slows_the_car():
@@ -177,6 +244,8 @@ def _lane_keeper(env) -> np.ndarray:
 def test_bad_constructor_arguments_raise():
     with pytest.raises(ValueError, match="comfort_half_width"):
         DataCentreCoolingEnv(comfort_half_width=0.0)
+    with pytest.raises(ValueError, match="switching_cost"):
+        DataCentreCoolingEnv(switching_cost=-0.1)
     with pytest.raises(ValueError, match="load_amplitude"):
         DataCentreCoolingEnv(load_amplitude=1.5)
     with pytest.raises(ValueError, match="road_half_width"):
