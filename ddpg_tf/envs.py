@@ -93,8 +93,9 @@ class DataCentreCoolingEnv(gymnasium.Env):
     units per full-range change of one setting: the default 0.5 charges a swing of the
     fan from off to full as much as 50 kW for a quarter of an hour (12.5 kWh) of wear.
     Without it (``switching_cost=0``) nothing in the reward tells a controller that
-    cycling fans and chillers every quarter of an hour is bad, and DDPG learns to do
-    exactly that.
+    cycling fans and chillers every quarter of an hour is bad, and the policies DDPG
+    learns then change their settings far more from step to step (notebook 09
+    measures both).
 
     The episode never terminates; ``gymnasium.make`` cuts it after 200 steps
     (``truncated``), a time limit rather than a failure.
