@@ -274,9 +274,9 @@ plt.show()
 # zero (the logged average of the last 25 episodes is -2.71 at episode 25: the car
 # leaves the road within a few steps), climbs from about episode 45 and is at 189.59
 # by episode 100 and 195 to 196 from episode 175 on. This agent uses γ = 0.95 and an
-# exploration noise that shrinks from 0.2 by 2 % per episode to 0.05; with the
-# tutorial's γ = 0.99 and a constant noise of 0.2 the same 150-episode start scored
-# 188.14 (the table below says what was tried).
+# exploration noise that shrinks from 0.2 by 2 % per episode to 0.05. A 150-episode
+# run with the tutorial's γ = 0.99 and a constant noise of 0.2 scored 188.14 (the
+# table below says what was tried).
 
 # %% [markdown]
 # ### Where the points go
@@ -322,9 +322,10 @@ for name, policy in [("DDPG (no noise)", agent_policy(car_agent)), ("lane keeper
 # errors against 0.48 for the lane keeper, while its lane cost (0.38 against 0.02)
 # adds a little and its effort cost is even lower (0.54 against 0.72). It keeps the lane
 # and holds its controls as smoothly as a hand-made controller (mean change per step
-# 0.037 steering, 0.020 throttle, 0.006 brake), but it is slower to match a new
-# target speed than the lane keeper's throttle and brake, which act on the speed error
-# directly.
+# 0.037 steering, 0.020 throttle, 0.006 brake), but its speed stays further from
+# the target: its speed cost per step is about six times the lane keeper's, whose
+# throttle and brake act on the speed error directly. (Whether that is after the
+# random start speed, after the target changes or all along is not broken down here.)
 #
 # **What was tried** (seed 0, the same ten held-out roads, noise-free scores). The
 # rows other than the last were run outside this notebook by a script that trains and
@@ -536,12 +537,15 @@ print(f"training time: arm {arm_seconds:.0f} s, car {car_seconds:.0f} s, cooling
 # while the best fixed setting lets the room climb to 92.2 °F when the load peaks
 # (20.0 % of steps in the band) on 103.7 kW.
 #
-# The traces show how: DDPG holds the fan at full speed and, after a first hour in
+# The traces show how: DDPG holds the fan at full speed (but for a brief dip to 0.89
+# at the start) and, after a first hour in
 # which it overshoots (cooling up to 0.99, then down near 0), moves the cooling power
 # slowly with the heat load, between about 0.25 and 0.7, with no step-to-step flipping.
 # It is smooth, but not yet the cheapest way to cool: a fan at full speed costs 50 kW
-# by itself, and with fan power cubic in speed a slower fan with more cooling would
-# remove the same heat for less power. That is where a better policy would gain.
+# by itself, and with fan power cubic in speed a slower fan with more cooling can
+# remove the same heat for less power: fan 0.67 with cooling 0.67 removes almost as much as
+# fan 1.0 with cooling 0.45 (cooling × fan 0.449 against 0.45), for 10.8 kW less at 85 °F outside. That is where a
+# better policy would gain.
 #
 # **Why the switching cost.** Before it was added, this notebook's DDPG policy
 # (then trained on a six-number observation without the settings in force) switched
@@ -579,5 +583,5 @@ print(f"training time: arm {arm_seconds:.0f} s, car {car_seconds:.0f} s, cooling
 #   hand-tuned lane keeper, with one seed each.
 # - Read the behaviour, not just the return: chatter is invisible in a learning
 #   curve. If smooth control matters, the reward must say so, as the cooling task's
-#   switching cost does; the car's small effort cost did not make DDPG's throttle and
-#   brake smooth.
+#   switching cost does. The car's small effort cost was not enough with γ = 0.99
+#   (its controls flickered); with γ = 0.95 it was.
