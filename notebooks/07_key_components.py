@@ -154,7 +154,9 @@ for episode in range(10):
         trajectory.append(s)
         s = s2
 trajectory = np.array(trajectory)
-angle = lambda x: np.arctan2(x[:, 1], x[:, 0])  # noqa: E731
+# angle measured from hanging down (Pendulum's θ = 0 is upright): random torques keep the pendulum low, and
+# measured from upright one stretch of swinging through the bottom would be split between +π and -π
+angle = lambda x: np.arctan2(-x[:, 1], -x[:, 0])  # noqa: E731
 lag1 = np.corrcoef(trajectory[:-1, 2], trajectory[1:, 2])[0, 1]
 batch_big = big.sample(64)[0]
 batch_small = small.sample(64)[0]
@@ -164,7 +166,7 @@ ax.scatter(angle(trajectory), trajectory[:, 2], s=3, color="0.8", label="all 200
 ax.scatter(angle(batch_big), batch_big[:, 2], s=14, color="C0", label="batch from buffer of 100 000")
 ax.scatter(angle(batch_small), batch_small[:, 2], s=14, color="C3", marker="x", label="batch from buffer of 64")
 ax.set_title("What one batch of 64 states covers (random actions)")
-ax.set_xlabel("Angle (rad)")
+ax.set_xlabel("Angle from hanging down (rad)")
 ax.set_ylabel("Angular velocity (rad/s)")
 ax.legend(fontsize=8)
 plt.tight_layout()
@@ -239,9 +241,9 @@ print("first episode below the tutorial's 0.2:", next(i for i, s in enumerate(sc
 # file if it holds the same settings (set `FORCE_RETRAIN = True` to train again).
 # Quick mode (used by the tests) trains 1 seed for 2 short episodes and never reuses.
 #
-# In the full run shown here the 15 runs took 872 s in all (52-63 s each, printed
-# below) on a 2-core CPU machine that other jobs were using at the same time, so
-# these timings are slower than the about 45 s such a run takes on an idle machine.
+# In the full run shown here the 15 runs took 887 s in all (51-71 s each, printed
+# below) on a 2-core CPU machine that other jobs (another session's test suite and
+# notebook runs) were using at the same time, so read the times as upper bounds.
 
 # %%
 SEEDS = budget([0, 1, 2], [0])
@@ -407,19 +409,29 @@ plt.show()
 # ### What the critic believed
 #
 # The critic's mean estimate Q(s, mu(s)) on the 100 probe states at the end of every
-# episode (mean and min-max over seeds, no smoothing). The shaded grey strip is the
-# range a true discounted return can take, [-1630, 0].
+# episode (mean and min-max over seeds, no smoothing). On the left all five variants,
+# with the range a true discounted return can take, [-1630, 0], as a grey strip; on
+# that scale the three variants that learned lie on top of each other, so the right
+# panel shows them alone, on an axis fitted to their values.
 
 # %%
-fig, ax = plt.subplots(figsize=(8, 4), dpi=90)
-ax.axhspan(-1630, 0, color="0.9", label="possible true values")
+LEARNING = ["baseline", "noise=0", "noise decay"]  # the variants that learned (table above)
+fig, (ax_all, ax_zoom) = plt.subplots(1, 2, figsize=(12, 4.2), dpi=85)
+ax_all.axhspan(-1630, 0, color="0.9", label="possible true values")
 for name in VARIANTS:
-    draw(ax, name, key="q_probe", window=1)
-ax.set_title("Critic's estimate of Q(s, mu(s)) on 100 fixed probe states")
-ax.set_xlabel("Episode")
-ax.set_ylabel("Mean Q estimate")
-ax.legend(fontsize=8)
-ax.grid(alpha=0.3)
+    draw(ax_all, name, key="q_probe", window=1)
+ax_all.set_title("All variants, on the range of possible values")
+ax_all.legend(fontsize=8, loc="lower left")
+for name in LEARNING:
+    draw(ax_zoom, name, key="q_probe", window=1)
+ax_zoom.axhline(0, color="k", lw=0.8)
+ax_zoom.set_title("The three variants that learned (zoomed)")
+ax_zoom.legend(fontsize=8, loc="lower left")
+for ax in (ax_all, ax_zoom):
+    ax.set_xlabel("Episode")
+    ax.set_ylabel("Mean Q estimate")
+    ax.grid(alpha=0.3)
+fig.suptitle("Critic's estimate of Q(s, mu(s)) on 100 fixed probe states: mean and min-max over seeds")
 plt.tight_layout()
 plt.show()
 
@@ -458,6 +470,37 @@ for torque in (-2.0, 2.0):
     print(f"   agents with matching test episodes: {matches or 'none'}")
 
 # %% [markdown]
+# Since the failed agents act like a constant torque, the true value of what they do
+# can be measured without their networks: start the pendulum in each of the 100 probe
+# states, hold the torque at -2 (or +2), and add up the discounted rewards
+# (`gamma = 0.99`) over 400 steps (`0.99^400 ≈ 0.02`: the rest hardly counts). The
+# critics' final probe estimates, seed by seed, go beside it.
+
+# %%
+def constant_torque_value(torque, gamma=0.99):
+    """Mean discounted return of a constant torque from the probe states: the true Q(s, mu(s)) of such a policy."""
+    horizon = budget(400, 20)
+    value_env = gym.make("Pendulum-v1", max_episode_steps=horizon + 1)
+    value_env.reset(seed=0)
+    totals = []
+    for probe in PROBE_STATES:
+        value_env.unwrapped.state = np.array([np.arctan2(probe[1], probe[0]), probe[2]], dtype=np.float64)
+        total = 0.0
+        for k in range(horizon):
+            _, reward, _, _, _ = value_env.step(np.array([torque], dtype=np.float32))
+            total += gamma**k * float(reward)
+        totals.append(total)
+    return float(np.mean(totals))
+
+
+true_value = {torque: constant_torque_value(torque) for torque in (-2.0, 2.0)}
+print("true discounted value from the probe states: "
+      + ", ".join(f"constant torque {t:+.0f}: {v:.1f}" for t, v in true_value.items()))  # fmt: skip
+for name in ("tau=1", "buffer=64"):
+    ends = [runs[name][str(s)]["q_probe"][-1] for s in SEEDS]
+    print(f"{name:10s} critic's final probe estimate per seed: {np.round(ends, 1).tolist()}, mean {np.mean(ends):.1f}")
+
+# %% [markdown]
 # ## 6. What these runs show
 #
 # Measured here: 5 variants x 3 seeds, 60 episodes each, Pendulum-v1. For one seed
@@ -473,12 +516,14 @@ for torque in (-2.0, 2.0):
 # exactly -1282.6. The constant-torque check explains the identical numbers: all
 # three agents end up applying a torque of -2 from every test start (5/5 episodes
 # match), which swings the pendulum around without ever holding it up. The critic
-# did not blow up: its probe estimate dropped to a few hundred below zero within
-# the first episode and then stayed between about -500 and -800 (-605.6 at the end), inside the
-# range of possible values; it is roughly the value of the poor policy it was
-# judging. Compare the baseline, whose estimate moves down slowly over the first
-# 30 or so episodes (to -116.3 at the end): slow targets also mean slow propagation of
-# value, the price paid for stability. Why the actor gets stuck at the bound is not
+# did not blow up: its probe estimate (mean over the seeds) was already -422 after
+# the first episode and from episode 5 on stayed between about -540 and -745, inside
+# the range of possible values. At the end the three seeds' critics said -696.3,
+# -616.8 and -503.6, close to the true value of what these agents do, -709.0 for a
+# constant torque of -2 (measured above). Compare the baseline (right panel), whose
+# estimate moves down slowly over the first 35 to 40 episodes (-46 at episode 10,
+# -105 at 30, -116.3 at the end): slow targets also mean slow propagation of value,
+# the price paid for stability. Why the actor gets stuck at the bound is not
 # measured here; a plausible account is that while targets move with every step the
 # early critic is badly wrong, its gradient pushes the actor's tanh output into
 # saturation, and there the actor's own gradient is nearly zero, so it cannot come
@@ -489,10 +534,16 @@ for torque in (-2.0, 2.0):
 # constant torque -2, seed 1 at constant +2, and seed 2 came closest to learning:
 # its 5-episode average reached -546 around episode 50 (the upper edge of the
 # band) and then fell back, and 4 of its 5 test episodes still match constant -2.
-# Its critic estimate kept sinking (-204.1 at the end), the estimate of a critic fitted
-# only to the last 64 steps of a failing policy. Each transition was used about
-# as often as with the big buffer (section 3); what was missing is the spread of
-# old and new data in each batch.
+# The critics' estimates sank slowly and steadily (left panel, orange) to -216.0,
+# -214.5 and -181.7 at the end (their mean, -204.1, is the table's "Q probe end").
+# For agents that act like a constant torque and score about -1300 per test
+# episode, that is far too optimistic: the true discounted value of a constant
+# torque from the probe states, measured above, is -709.0 (torque -2) and -692.6
+# (+2), about three and a half times lower, and the actor was trained on that
+# wrong critic. (Why the estimate lags so far is not measured here; each critic was
+# only ever fitted to the last 64 steps.) Each transition was used
+# about as often as with the big buffer (section 3); what was missing is the
+# spread of old and new data in each batch.
 #
 # **No exploration noise.** This contradicts the usual claim, on this task: without
 # any noise the agent learned as fast as the baseline or slightly faster (first
