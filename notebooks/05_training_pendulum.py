@@ -30,9 +30,13 @@
 # Q-function) can load it instead of training again.
 #
 # Pendulum's reward per step is between about -16.3 (hanging down, spinning, full torque) and
-# 0 (upright, still, no torque), so an episode of 200 steps scores between about -3270 and 0.
-# A policy that swings the pendulum up and holds it there typically scores between about
-# -100 and -250, depending mostly on where the episode starts.
+# 0 (upright, still, no torque), so an episode of 200 steps scores between about -3255
+# (200 × -16.27) and 0.
+# A policy that swings the pendulum up and holds it there scores anywhere between about 0
+# and -370, depending mostly on where the episode starts: notebook 06 tests the agent
+# trained here from 100 start states and measures about -2 to -5 from some starts near
+# upright, about -115 to -135 from most starts, and -230 to -365 from starts near hanging
+# down.
 
 # %%
 import json
@@ -195,13 +199,14 @@ env.close()
 # ## What to take away
 #
 # * With the tutorial's loop and defaults, seed 0 learns Pendulum in about 30 episodes and
-#   keeps it: the progress lines from episode 30 to the end read between -124 and -197
+#   keeps it: the progress lines from episode 30 to the end read between -124 and -196
 #   (-128 at episode 190; the tutorial reports -198).
-# * The 200 episodes (40,000 environment steps, one gradient step each) took 153 s in the
-#   run stored here, about 260 steps/s, on a 2-core CPU machine with nothing else running
-#   (earlier runs of this same notebook, with the same rewards to the last digit, took
-#   163 s and, with other jobs on the machine, 198 s). The tutorial's eager code needs over half an hour for
-#   the same run on such a machine; the package compiles each update into one XLA call
+# * The 200 episodes (40,000 environment steps, one gradient step each) took 205 s in the
+#   run stored here, about 200 steps/s, on a 2-core CPU machine that other jobs (other
+#   notebooks and training runs) were using at the same time. The previous run of this
+#   notebook, with the same rewards to the last digit and nothing else running, took 153 s
+#   (about 260 steps/s). The tutorial's eager code needs over half an hour for the same
+#   run on such a machine; the package compiles each update into one XLA call
 #   and keeps the replay buffer in a preallocated array.
 # * The agent is saved in `run_dir() / "pendulum_agent"`, the rewards in
 #   `pendulum_rewards.json` and the figure in `ddpg_training.png`, all in the run folder.
