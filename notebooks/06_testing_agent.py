@@ -25,7 +25,9 @@
 # 1. loads the agent that notebook 05 trained (or trains the same one here if that file is
 #    missing, so the notebook also runs on its own),
 # 2. tests it on 10 noise-free episodes and sets the results beside the tutorial's five,
-# 3. renders one episode as an animation and plots the pendulum's angle and the torque
+# 3. tests it from 100 more start states, to show why the same agent's test mean differs
+#    between this notebook and the README,
+# 4. renders one episode as an animation and plots the pendulum's angle and the torque
 #    the agent applied, step by step.
 
 # %%
@@ -93,18 +95,107 @@ plt.show()
 # Seven of the ten noise-free episodes (this run: agent of notebook 05, seed 0, test seeds
 # 100-109) score between -119 and -130, the same level as the tutorial's five results
 # (-129 to -145, mean -135). Three score clearly worse: -249, -248 and -313. So the mean,
-# -167.6, is below the tutorial's, while the median (-125.3) is a little above it. This
-# notebook does not trace the three worse episodes to their starts, but the episode below
-# gives a hint: a start hanging almost straight down costs -289 even though the swing-up
-# works, because the first two or three seconds of swinging are expensive. Five test
-# episodes with other starts could land anywhere in this spread.
+# -167.6, is below the tutorial's, while the median (-126.2) is a little above it. The
+# next section traces the spread to the episodes' start states.
+
+# %% [markdown]
+# ## One agent, many scores: the start state decides
+#
+# This same agent (seed 0, trained by notebook 05) is tested elsewhere in the project
+# too, on other start states: `make train` plays 5 test episodes with environment seeds
+# 10 000-10 004 (the README shows a mean of -99.75), and the README's learning table uses
+# 10 episodes, seeds 10 000-10 009 (-112.4 for seed 0). Here it scored -167.6 on seeds
+# 100-109. The policy is the same in all three; only the start states differ. Pendulum
+# starts each episode at an angle drawn uniformly from [-π, π] and an angular velocity
+# from [-1, 1] rad/s. To see how much the start decides, the cell below replays those
+# test sets and plays 100 more noise-free episodes (seeds 0-99), and keeps each one's start
+# angle, start velocity and return.
+
+# %%
+def start_state(seed):
+    """Pendulum's start angle (0 = upright, ±π = hanging down) and angular velocity for this reset seed."""
+    obs, _ = env.reset(seed=seed)
+    return float(np.arctan2(obs[1], obs[0])), float(obs[2])
+
+
+def start_angle(seed):
+    return start_state(seed)[0]
+
+
+def returns_from(first_seed, episodes):
+    """Noise-free returns of `episodes` test episodes with seeds first_seed, first_seed + 1, ..."""
+    return np.asarray(test_agent(agent, env, episodes=episodes, seed=first_seed, verbose=False))
+
+
+SWEEP_EPISODES = budget(100, 3)
+test_sets = {
+    "this notebook (seeds 100-109)": (100, test_rewards),
+    "make train (seeds 10 000-10 004)": (10_000, returns_from(10_000, budget(5, 1))),
+    "README table (seeds 10 000-10 009)": (10_000, returns_from(10_000, budget(10, 2))),
+}
+for name, (_, returns) in test_sets.items():
+    print(f"{name:<36} mean {returns.mean():8.2f} over {len(returns)} episodes")
+sweep_starts = np.array([start_state(seed) for seed in range(SWEEP_EPISODES)])
+sweep_returns = returns_from(0, SWEEP_EPISODES)
+print(f"\n{SWEEP_EPISODES} more starts (seeds 0-{SWEEP_EPISODES - 1}): mean {sweep_returns.mean():.1f}, "
+      f"median {np.median(sweep_returns):.1f}, best {sweep_returns.max():.1f}, worst {sweep_returns.min():.1f}")
+far = np.abs(sweep_starts[:, 0])
+for low, high in ((0, 0.5), (0.5, 1.5), (1.5, 2.5), (2.5, np.pi)):
+    inside = (far >= low) & (far < high)
+    if inside.any():
+        print(f"  start |angle| in [{low:.1f}, {high:.1f}) rad: {inside.sum():3d} episodes, "
+              f"returns {sweep_returns[inside].min():8.1f} to {sweep_returns[inside].max():7.1f}")
+
+# %%
+fig, ax = plt.subplots(figsize=(8, 4), dpi=90)
+points = ax.scatter(sweep_starts[:, 0], sweep_returns, c=sweep_starts[:, 1], cmap="coolwarm", vmin=-1, vmax=1,
+                    s=22, label=f"{SWEEP_EPISODES} starts, seeds 0-{SWEEP_EPISODES - 1}")
+fig.colorbar(points, ax=ax, label="start angular velocity (rad/s)")
+# make train's 5 episodes are the first 5 of the README table's 10, so two of the three sets are drawn
+drawn = (("this notebook (seeds 100-109)", "s", "k"), ("README table (seeds 10 000-10 009)", "D", "C2"))
+for name, marker, colour in drawn:
+    first, returns = test_sets[name]
+    angles = [start_angle(first + i) for i in range(len(returns))]
+    ax.scatter(angles, returns, marker=marker, s=60, facecolors="none", edgecolors=colour, linewidths=1.5,
+               label=f"{name}: mean {returns.mean():.1f}")
+ax.set_xticks([-np.pi, -np.pi / 2, 0, np.pi / 2, np.pi], ["-π\n(down)", "-π/2", "0\n(upright)", "π/2", "π\n(down)"])
+ax.set(title="Noise-free return of one agent against its start angle", xlabel="start angle θ",
+       ylabel="Total reward (200 steps)")
+ax.grid(alpha=0.3)
+ax.legend(fontsize=8, loc="lower center")
+plt.show()
+
+# %% [markdown]
+# The return is set almost entirely by the start angle, and it comes in levels:
+#
+# * **about -2 to -5**: starts within about 0.6 rad of upright that the agent catches at
+#   once, without a swing-up. Not every start that close is caught; some land in the
+#   next level;
+# * **about -115 to -135**: most starts, from near upright out to about 2.2-2.5 rad on
+#   either side, with one swing before the pendulum is held; this is the level of the
+#   tutorial's five test results;
+# * **about -230 to -365**: starts nearer hanging down, which need a longer swing-up; the
+#   worst, -363.5, starts almost exactly at ±π.
+#
+# The three test sets differ only in how many of their few starts fall in each level.
+# This notebook's seeds 100-109 drew three starts near hanging down (the three low squares:
+# -247.60, -248.65 and -313.36), so their mean is -167.6. The README's ten (diamonds) hold
+# one near hanging down (about -246) and one near upright (about -2), hence -112.4;
+# `make train`'s five are the first five of those ten, which include the near-upright one
+# (-2.28) but not the near-hanging one, hence -99.75. Over the 100 starts of seeds 0-99 the
+# same agent averages -143.1 (median -127.2). A mean over 5 or 10 test episodes therefore
+# says as much about the draw of start states as about the policy: to compare two agents,
+# test them on the same start states, and on many.
 
 # %% [markdown]
 # ## Watching one episode
 #
-# The package has no recording helper yet, so here is a small one: it plays one noise-free
-# episode in an environment made with `render_mode="rgb_array"` and keeps the frames, the
-# observations, the actions and the rewards.
+# The package's `ddpg_tf.record_episode` plays a noise-free episode and writes it to a GIF
+# (`make train` uses it), but it returns only the total reward. The plots further down
+# also need the angle, the torque and the reward of every step, so this notebook uses a
+# small helper of its own: it plays one noise-free episode in an environment made with
+# `render_mode="rgb_array"` and keeps the frames, the observations, the actions and the
+# rewards.
 #
 # To show a real swing-up we pick the start: among seeds 0-99 we take the first one whose
 # initial angle is within 0.3 rad of hanging straight down. Pendulum's observation is
@@ -112,8 +203,8 @@ plt.show()
 # `atan2(sin, cos)`.
 
 # %%
-def record_episode(agent, env, seed, max_steps=200):
-    """Play one noise-free episode; return its frames, observations, actions and rewards."""
+def play_and_keep(agent, env, seed, max_steps=200):
+    """Play one noise-free episode; keep its frames and, for the plots, every step's observation, action, reward."""
     state, _ = env.reset(seed=seed)
     frames, states, actions, rewards = [env.render()], [state], [], []
     for _ in range(max_steps):
@@ -129,11 +220,6 @@ def record_episode(agent, env, seed, max_steps=200):
             "actions": np.asarray(actions), "rewards": np.asarray(rewards)}
 
 
-def start_angle(seed):
-    obs, _ = env.reset(seed=seed)
-    return float(np.arctan2(obs[1], obs[0]))
-
-
 # %%
 # NBVAL_CHECK_OUTPUT
 swing_seed = next(s for s in range(100) if abs(start_angle(s)) > np.pi - 0.3)
@@ -141,7 +227,7 @@ print(f"seed {swing_seed}: starts at {start_angle(swing_seed):+.2f} rad (pi = ha
 
 # %%
 render_env = gym.make("Pendulum-v1", render_mode="rgb_array")
-episode = record_episode(agent, render_env, seed=swing_seed)
+episode = play_and_keep(agent, render_env, seed=swing_seed)
 render_env.close()
 print("frames:", episode["frames"].shape, "| total reward:", round(float(episode["rewards"].sum()), 1))
 
@@ -198,6 +284,10 @@ if first_up is not None:
     print(f"steps within 0.1 rad from then on: {upright[first_up:].mean():.0%}")
     print(f"mean |torque| before: {np.abs(torque[:first_up]).mean():.2f}, "
           f"after: {np.abs(torque[first_up:]).mean():.2f}")
+    swinging, holding = episode["rewards"][:first_up], episode["rewards"][first_up:]
+    if len(swinging):
+        print(f"reward per step before: {swinging.min():.2f} to {swinging.max():.2f} (mean {swinging.mean():.2f}); "
+              f"after: {holding.min():.2f} to {holding.max():.2f} (mean {holding.mean():.3f})")
 print(f"steps at the torque bound (|torque| > 1.99): {(np.abs(torque) > 1.99).sum()} of {len(torque)}")
 
 # %% [markdown]
@@ -208,12 +298,14 @@ print(f"steps at the torque bound (|torque| > 1.99): {(np.abs(torque) > 1.99).su
 #   through the bottom (the angle jumps between +π and -π there) up to about -1.8 rad on
 #   the other side, then pushes the other way during the swing back, with the torque near
 #   its bounds. On the second swing the pendulum goes over the top: it is within 0.1 rad
-#   of upright after 55 steps (2.75 s). The reward shows the cost: about -8 to -13 per
-#   step while swinging, almost 0 once upright.
+#   of upright after 55 steps (2.75 s). The reward shows the cost: it starts at about -8,
+#   falls to -10.4 and -12.9 each time the pendulum passes the bottom with speed, rises to
+#   about -3 at the top of the first swing, and averages -5.2 per step until the pendulum
+#   is up; from then on it is about -0.01 per step.
 # * **Holding.** From then on 98 % of the steps stay within 0.1 rad of upright; the angle
 #   settles slightly to the positive side of 0 rather than exactly on it. The torque
-#   does not settle to a small constant: it switches between about +2 and -1.5 from step
-#   to step (mean |torque| 1.54 after reaching the top, against 1.78 before). The policy
+#   does not settle to a small constant: it switches from step to step between +2 and
+#   values from about -1 to -2 (mean |torque| 1.54 after reaching the top, against 1.78 before). The policy
 #   behaves like a bang-bang controller that chatters, and Pendulum's small torque penalty
 #   (0.001 · torque²) makes that cheap. A smoother controller would score a little better;
 #   notebook 08's maps show where the policy's switching line runs.
