@@ -115,17 +115,19 @@ plt.show()
 # along one curve Q changes by much less. The table gives the numbers behind the panels.
 
 # %%
-print(f"{'state':<34} {'agent':<9} {'actor a':>8} {'Q(s,a)':>8} {'argmax Q':>9} {'max Q':>8} {'Q range':>8}")
+print(f"{'state':<34} {'agent':<9} {'actor a':>8} {'Q(s,a)':>8} {'argmax Q':>9} {'min Q':>8} {'max Q':>8} "
+      f"{'Q range':>8}")  # fmt: skip
 for name, state in STATES.items():
     for label, agent in [("before", untrained), ("after", trained)]:
         actions, q, chosen, chosen_q = q_curve(agent, state)
-        print(f"{name:<34} {label:<9} {chosen:8.2f} {chosen_q:8.1f} {actions[q.argmax()]:9.2f} "
-              f"{q.max():8.1f} {q.max() - q.min():8.2f}")
+        print(f"{name:<34} {label:<9} {chosen:8.2f} {chosen_q:8.2f} {actions[q.argmax()]:9.2f} "
+              f"{q.min():8.2f} {q.max():8.2f} {q.max() - q.min():8.2f}")
 
 # %% [markdown]
 # **Before training** (top row) the three curves are nearly straight lines falling from
-# about 0.3 at action -2 to about 0 at +2, with values that say nothing about Pendulum:
-# every Q is between 0 and 0.32, the same for all states. The actor's actions (0.19, 0.11,
+# 0.23-0.32 at action -2 to about 0 at +2, with values that say nothing about Pendulum:
+# every Q is between -0.01 and 0.32 (the table's min Q and max Q), about the same for all
+# states. The actor's actions (0.19, 0.11,
 # -0.01) sit in the middle, not at the curves' maximum (-2 for all three).
 #
 # **After training** (bottom row) the levels tell the states apart: Q is about -247
@@ -134,7 +136,7 @@ for name, state in STATES.items():
 #
 # * hanging down, Q is highest at -2 and falls by 13 towards 0 and positive torques; the
 #   actor picks -2.00, the curve's maximum (a full push to start a swing);
-# * sideways, Q peaks near +0.46; the actor picks +1.43, which the critic values 0.8 lower
+# * sideways, Q peaks near +0.46; the actor picks +1.43, which the critic values 0.9 lower
 #   than its peak. The actor follows the critic's gradient and has not caught up with the
 #   critic's maximum everywhere;
 # * upright, the whole curve spans only 0.41 and the actor's +2.00 is within 0.05 of
