@@ -294,17 +294,20 @@ assert np.std(q_reference) < 0.5 * np.std(fit_rewards)
 
 # %%
 fig, ax = plt.subplots(figsize=(5.5, 4), dpi=90)
-ax.plot(fit_rewards, fit_rewards, color="0.6", ls=":", label="Q = reward (the right answer)")
-ax.plot(fit_rewards, q_course, "o-", label="DDPGAgent: (batch, 1) targets")
-ax.plot(fit_rewards, q_reference, "s-", label="tutorial: (batch, batch) targets")
-ax.axhline(fit_rewards.mean(), color="C1", lw=0.8, ls="--", label="mean reward")
+# The two reference lines are drawn as wide pale bands under the data: each run's points lie on one of them.
+ax.plot(fit_rewards, fit_rewards, color="C0", lw=9, alpha=0.25, solid_capstyle="butt",
+        label="Q = reward (the right answer)")  # fmt: skip
+ax.axhline(fit_rewards.mean(), color="C1", lw=9, alpha=0.25, label=f"mean reward ({fit_rewards.mean():g})")
+ax.plot(fit_rewards, q_course, "o-", color="C0", label="DDPGAgent: (batch, 1) targets")
+ax.plot(fit_rewards, q_reference, "s-", color="C1", label="tutorial: (batch, batch) targets")
 ax.set(title="Fitting 8 terminal transitions", xlabel="reward of the transition", ylabel="learned Q(s, a)")
 ax.legend(fontsize=8)
 plt.show()
 
 # %% [markdown]
-# The course's critic recovers each reward; the tutorial's collapses onto a flat
-# line near the mean reward (0 here), whatever the transition. In a real task, the
+# The course's critic recovers each reward: its points sit on the pale blue band,
+# `Q = reward`. The tutorial's collapses onto a flat line at the mean reward (0 here,
+# the pale orange band), whatever the transition. In a real task, the
 # critic then cannot tell good actions from bad ones, and the actor has no useful
 # gradient to follow.
 #
@@ -401,8 +404,8 @@ plt.show()
 # cut-off. Letting it carry on under the trained actor is worth between about -96
 # and -228 (discounted), and the course's bootstrapped target (-124 to -188) lands
 # in that range, while the tutorial's terminal target, the single reward `r`
-# (between -0.01 and -10.4), claims that almost nothing follows. From episode 18 on
-# the actor held the pendulum upright by the cut-off; there what follows is worth
+# (-1.91 to -10.39 in these episodes), claims that almost nothing follows. From
+# episode 18 on the actor held the pendulum upright by the cut-off; there what follows is worth
 # about -1, the terminal target (about 0) happens to be close, and the critic,
 # after only 30 episodes, is still too pessimistic (-29).
 #
