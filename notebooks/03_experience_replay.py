@@ -232,9 +232,11 @@ ring_us = microseconds_per_call(lambda: ring_buffer.sample(64))
 print(f"sample(64): deque of tuples {deque_us:.0f} µs, ring buffer {ring_us:.0f} µs ({deque_us / ring_us:.0f}x)")
 
 # %% [markdown]
-# In this run one `sample(64)` took 113 µs from the deque and 8 µs from the ring
-# buffer (other jobs shared the machine, so the ratio varies from run to run). Small numbers either way, but the agent samples once per update, and the
-# training loop does an update after every environment step.
+# In this run one `sample(64)` took 68 µs from the deque and 8 µs from the ring
+# buffer, 8 times as long (other jobs shared the machine, so the ratio varies from run to
+# run: the previous run of this notebook measured 113 and 8 µs, 14 times). Small numbers
+# either way, but the agent samples once per update, and the training loop does an update
+# after every environment step.
 
 # %% [markdown]
 # ## Summary
@@ -242,9 +244,10 @@ print(f"sample(64): deque of tuples {deque_us:.0f} µs, ring buffer {ring_us:.0f
 # * The ring buffer writes each transition into the next row of a preallocated
 #   array and wraps around, overwriting the oldest transition once full.
 # * Random sampling takes the strong step-to-step correlation of a trajectory
-#   (lag-1 autocorrelation about 0.98 here) down to noise level (0.02 or less), and a sampled batch
-#   spreads over the visited state space instead of one stretch of one swing.
+#   (lag-1 autocorrelation about 0.98 here) down to noise level (lag-1 0.023 or less in size),
+#   and a sampled batch spreads over the visited state space instead of one stretch of
+#   one swing.
 # * On Pendulum the tutorial's deque of tuples took 452 bytes per transition in
 #   this measurement, 12.6 times the ring buffer's 36 bytes (45 MB against 3.6 MB
-#   at the tutorial's capacity of 100,000), and its sampling was several times
-#   slower.
+#   at the tutorial's capacity of 100,000), and its `sample(64)` took 8 times as long
+#   in this run (14 times in the previous one).
