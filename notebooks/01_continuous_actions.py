@@ -28,7 +28,9 @@
 # 2. what happens when you cut a continuous action into bins anyway: you lose
 #    precision, and the number of actions grows as `bins ** joints`;
 # 3. a measurement of what an argmax over such a grid costs as the number of
-#    joints grows, against the single forward pass that DDPG's actor needs.
+#    joints grows, against the single forward pass that DDPG's actor needs
+#    (the actor is DDPG's policy network: it maps a state straight to an action;
+#    the last section says more).
 
 # %%
 import ddpg_tf  # first: importing it hides TensorFlow's start-up log lines
@@ -130,7 +132,9 @@ for joints in range(1, 8):
 # Eleven bins per joint, a coarse grid already (steps of 0.4 on Pendulum's range),
 # give 19 million actions for a 7-joint arm. A tabular method would need a table
 # row of that length for every (discretised) state; a DQN-style network would need
-# that many outputs.
+# that many outputs. (DQN, "deep Q-network", is Q-learning with a neural network in
+# place of the table: the network takes a state and has one output per action, the
+# Q-value of that action, and the agent takes the action with the largest output.)
 
 # %% [markdown]
 # ## Measured: an argmax over a grid of actions
@@ -205,14 +209,23 @@ print(f"extrapolated to {rows[-1][0] + 1} joints ({bins ** (rows[-1][0] + 1):,} 
 
 # %% [markdown]
 # In this run (full mode, on a shared 2-core CPU machine while other jobs were
-# running, so the times are noisy and on the slow side) the argmax took 0.6 to
+# running, so the times are noisy and on the slow side) the argmax took 0.55 to
 # 1.4 ms for one to three joints, where the fixed cost of calling the network
-# dominates, and then grew by a factor of about 5 to 12 per joint: 7.6 ms with 4
-# joints, 90 ms with 5 and 490 ms with 6 joints (117,649 actions, about 330 MB of
+# dominates, and then grew by a factor of about 4 to 12 per joint: 6.0 ms with 4
+# joints, 50 ms with 5 and 575 ms with 6 joints (117,649 actions, about 330 MB of
 # grid and activations for a single state). The actor's one forward pass stayed
-# between 0.4 and 1.1 ms. One more joint would cost seconds and gigabytes per state,
+# between 0.3 and 0.9 ms. One more joint would cost seconds and gigabytes per state,
 # and Q-learning needs such a maximum at every step *and* for every sample of every
 # minibatch (the `max` over next actions in its Bellman target).
+#
+# Two terms in that last sentence. A **minibatch** is the small random set of stored
+# steps (each a state, action, reward and next state; 64 of them in this course)
+# that one gradient step learns from. The **Bellman
+# target** is the number the network's `Q(s, a)` is trained towards: the reward `r`
+# of the step plus the discounted value of the best next action,
+# `r + γ max_a' Q(s', a')` (`γ` < 1 discounts the future, `s'` is the next state). The
+# `max` in it is the search over all actions measured above. Notebook 4 trains DDPG's
+# critic on this target with the `max` replaced by the actor's choice.
 
 # %% [markdown]
 # ## What DDPG does instead
