@@ -171,11 +171,12 @@ plt.show()
 # * **about -2 to -5**: starts within about 0.6 rad of upright that the agent catches at
 #   once, without a swing-up. Not every start that close is caught; some land in the
 #   next level;
-# * **about -115 to -135**: most starts, from near upright out to about 2.2-2.5 rad on
-#   either side, with one swing before the pendulum is held; this is the level of the
-#   tutorial's five test results;
-# * **about -230 to -365**: starts nearer hanging down, which need a longer swing-up; the
-#   worst, -363.5, starts almost exactly at ±π.
+# * **about -115 to -135**: most starts, from near upright out to about 2.2 rad on
+#   either side (and one of this notebook's test starts at -2.6 rad), with one swing
+#   before the pendulum is held; this is the level of the tutorial's five test results;
+# * **about -230 to -365**: starts nearer hanging down, which need a longer swing-up:
+#   every start of the 100 beyond 2.5 rad, and some from about 2.2 rad on (between about
+#   2.2 and 2.6 rad both levels occur); the worst, -363.5, starts almost exactly at ±π.
 #
 # The three test sets differ only in how many of their few starts fall in each level.
 # This notebook's seeds 100-109 drew three starts near hanging down (the three low squares:
