@@ -1,0 +1,440 @@
+# ---
+# jupyter:
+#   jupytext:
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#       format_version: '1.3'
+#       jupytext_version: 1.19.6
+#   kernelspec:
+#     display_name: Python 3 (ipykernel)
+#     language: python
+#     name: python3
+# ---
+
+# %% [markdown]
+# # 4b. The deterministic policy gradient, and why DDPG is off-policy
+#
+# Notebook 4 wrote the actor's step as one line: minimise `-mean Q(s, μ(s))` with
+# respect to the actor's weights. This notebook explains why that line is a policy
+# gradient, and checks it with numbers:
+#
+# 1. what the actor maximises, and the **deterministic policy gradient** (Silver
+#    et al. 2014) that the line computes;
+# 2. a numerical check: the gradient TensorFlow gives for the actor's loss equals
+#    the chain rule written out sample by sample;
+# 3. why the critic must stay still during the actor's step: the same loss, applied
+#    to the critic, raises every Q without changing a single action;
+# 4. why DDPG may learn from old transitions without any correction (it is
+#    **off-policy**), unlike REINFORCE or PPO;
+# 5. the whole algorithm on one page, each line pointing to the code that does it.
+#
+# Everything uses the package's own `DDPGAgent`, its `actor` and its `critic`.
+
+# %%
+import ddpg_tf  # first: importing it hides TensorFlow's start-up log lines
+import inspect
+
+import gymnasium as gym
+import keras
+import numpy as np
+import tensorflow as tf
+
+from ddpg_tf import Actor, Critic, DDPGAgent, train
+from ddpg_tf.course import budget
+from ddpg_tf.networks import build_actor, build_critic
+
+# %% [markdown]
+# ## What the actor maximises
+#
+# Write `μ_θ` for the actor with weights `θ` (all its kernels and biases) and
+# `Q(s, a)` for the critic. The critic estimates the **return** (the discounted sum
+# of rewards) of taking action `a` in state `s` and following the actor afterwards.
+# A good actor picks, in every state, an action with a high Q. So the actor's
+# **objective** is the average score of its own actions:
+#
+# `J(θ) = E_s[ Q(s, μ_θ(s)) ]`,
+#
+# where the average `E_s` runs over the states the agent meets. In practice "the
+# states the agent meets" are the states in the replay buffer, and the average over
+# all of them is estimated by the average over a **minibatch** of `N` of them
+# (notebook 3).
+#
+# Gradient ascent on `J` needs `∇_θ J`. The weights `θ` reach Q only through the
+# action `a = μ_θ(s)`, so the **chain rule** splits the gradient into two factors:
+#
+# `∇_θ J ≈ (1/N) Σ_i  ∇_a Q(s_i, a)|_{a = μ_θ(s_i)}  ·  ∇_θ μ_θ(s_i)`
+#
+# * `∇_a Q(s_i, a)`: how the critic's score changes when the action changes a
+#   little, at the action the actor chose. One number per action dimension.
+# * `∇_θ μ_θ(s_i)`: how the actor's action changes when its weights change (the
+#   actor's **Jacobian**: one entry per action dimension and weight).
+#
+# Read together: "move the action in the direction in which Q rises, and move the
+# weights so that the action moves that way". This is the **deterministic policy
+# gradient** of Silver et al. (2014). Their theorem shows that, for a deterministic
+# policy, this is the gradient of the expected return; no averaging over random
+# actions is needed, only over states. DDPG (Lillicrap et al. 2015) uses it with
+# neural networks for both `μ` and `Q`.
+
+# %% [markdown]
+# ## The actor's loss is that chain rule
+#
+# The package's actor step (`DDPGAgent._actor_and_target_step` in
+# `ddpg_tf/agent.py`) is:
+#
+# ```python
+# with tf.GradientTape() as tape:
+#     actor_loss = -tf.reduce_mean(self.critic(states, self.actor(states)))
+# actor_vars = self.actor.trainable_variables
+# self.actor_optimizer.apply_gradients(zip(tape.gradient(actor_loss, actor_vars), actor_vars))
+# ```
+#
+# The minus sign turns the optimizer's descent into ascent on `J`. The gradient is
+# taken with respect to `actor_vars` only. TensorFlow still backpropagates *through*
+# the critic (that is how it gets `∇_a Q`), but the critic's weights are treated as
+# constants and are not changed: the critic is **held fixed**. Automatic
+# differentiation applies the chain rule for us, so `tape.gradient` should give
+# exactly the formula above with a minus sign. We check that below.
+#
+# First some states. A short seeded training run (five episodes of Pendulum,
+# 1000 transitions; one episode in quick mode) gives an agent whose critic has
+# learned a little, and a buffer to draw the states from.
+
+# %%
+env = gym.make("Pendulum-v1")
+agent = DDPGAgent.from_env(env, seed=0)
+returns = train(agent, env, num_episodes=budget(5, 1), seed=0, verbose=False)
+print(f"{len(returns)} training episodes, {agent.buffer.size()} transitions in the buffer")
+print("episode returns:", np.round(returns, 1).tolist())
+
+N = 64
+batch = agent.buffer.sample(N, rng=np.random.default_rng(0))  # a generator of our own: training's is untouched
+states = tf.constant(batch[0])
+actor_vars = agent.actor.trainable_variables
+print("states", tuple(states.shape), "| actor:", len(actor_vars), "variables,", agent.actor.count_params(), "weights")
+
+# %% [markdown]
+# **(a) What `GradientTape` gives** for the actor's loss, with respect to the actor's
+# variables:
+
+# %%
+with tf.GradientTape() as tape:
+    actor_loss = -tf.reduce_mean(agent.critic(states, agent.actor(states)))
+tape_gradient = tape.gradient(actor_loss, actor_vars)
+print(f"actor loss {float(actor_loss):.4f}")
+
+# %% [markdown]
+# **(b) The chain rule, factor by factor.** One tape records the actor's forward
+# pass, so that we can ask it later for the Jacobian of the actions with respect to
+# the weights. A second tape starts at the actions, which it *watches* as if they
+# were variables; its gradient is `∇_a Q(s_i, a_i)` for each sample separately,
+# because sample `i`'s Q depends only on its own action.
+
+# %%
+with tf.GradientTape() as actor_tape:
+    actions = agent.actor(states)
+with tf.GradientTape() as critic_tape:
+    critic_tape.watch(actions)
+    q_values = agent.critic(states, actions)
+dq_da = critic_tape.gradient(q_values, actions)  # (N, action_dim): one row per sample
+jacobians = actor_tape.jacobian(actions, actor_vars)  # per variable: (N, action_dim, *variable shape)
+print("dQ/da:", tuple(dq_da.shape))
+for variable, jacobian in zip(actor_vars, jacobians):
+    print(f"dmu/dtheta for {variable.path:<26} {tuple(jacobian.shape)}")
+
+# %% [markdown]
+# Now combine them as the formula says: for every variable, multiply each sample's
+# `∂Q/∂a` into its Jacobian, sum over the samples and the action dimensions, divide
+# by `N`, and put the minus sign of the loss in front.
+
+# %%
+chain_gradient = [-tf.einsum("na,na...->...", dq_da, jacobian) / N for jacobian in jacobians]
+largest_gradient = max(float(tf.reduce_max(tf.abs(g))) for g in tape_gradient)
+largest_difference = max(float(tf.reduce_max(tf.abs(g - c))) for g, c in zip(tape_gradient, chain_gradient))
+print(f"largest |gradient entry|:                 {largest_gradient:.3e}")
+print(f"largest |tape - chain rule| difference:   {largest_difference:.3e}")
+print(f"relative to the largest gradient entry:   {largest_difference / largest_gradient:.1e}")
+
+# %%
+# NBVAL_CHECK_OUTPUT
+agree = all(
+    np.allclose(g.numpy(), c.numpy(), rtol=1e-4, atol=1e-6 * largest_gradient)
+    for g, c in zip(tape_gradient, chain_gradient)
+)
+print(f"{len(actor_vars)} actor variables; gradients agree to float precision: {agree}")
+assert agree
+
+# %% [markdown]
+# The two gradients differ only by float32 rounding (the sums are done in a
+# different order). So the one-line actor loss *is* the deterministic policy
+# gradient: `∂Q/∂a` at the actor's action, passed back through the actor's
+# Jacobian, averaged over the minibatch.
+
+# %% [markdown]
+# ## Why the critic is held fixed
+#
+# The actor's loss `-mean Q(s, μ(s))` depends on the critic's weights too. What if
+# we let the optimizer change them as well? The gradient with respect to the
+# critic's variables is not zero:
+
+# %%
+critic_vars = agent.critic.trainable_variables
+with tf.GradientTape() as tape:
+    actor_loss = -tf.reduce_mean(agent.critic(states, agent.actor(states)))
+critic_gradient = tape.gradient(actor_loss, critic_vars)
+for variable, gradient in zip(critic_vars, critic_gradient):
+    print(f"{variable.path:<28} gradient norm {float(tf.norm(gradient)):8.4f}")
+
+# %% [markdown]
+# Look at the last line, the critic's output bias: its gradient is exactly -1 (each
+# Q is `... + bias`, so `-mean Q` falls by 1 for every unit the bias rises). The
+# cheapest way to lower this loss is to make the critic say "everything is worth
+# more". We try it on a **copy** of the critic (the agent stays as it was): Adam
+# steps on the actor's loss, with the critic's learning rate, and we measure, after
+# one step and after ten,
+#
+# * the mean Q of the actor's actions on the minibatch, and on 1000 states spread
+#   over the whole state space (random angles and angular velocities, seeded);
+# * the critic's own regression loss on the minibatch: the mean squared distance
+#   to the **Bellman targets** `r + γ (1 - terminated) Q'(s', μ'(s'))` of notebook 4;
+# * how far the actor's actions moved.
+
+# %%
+rng = np.random.default_rng(1)
+angles, velocities = rng.uniform(-np.pi, np.pi, 1000), rng.uniform(-8.0, 8.0, 1000)
+spread_states = tf.constant(np.stack([np.cos(angles), np.sin(angles), velocities], axis=1), tf.float32)
+
+critic_copy = build_critic(Critic(agent.config.hidden_units, agent.config.layer_norm), agent.state_dim, agent.action_dim)
+critic_copy.set_weights(agent.critic.get_weights())
+copy_optimizer = keras.optimizers.Adam(learning_rate=agent.config.critic_lr)
+bellman_targets = agent.bellman_targets(batch[2], batch[3], batch[4])
+
+
+def measure(critic):
+    return {
+        "mean Q, minibatch": float(tf.reduce_mean(critic(states, agent.actor(states)))),
+        "mean Q, 1000 spread states": float(tf.reduce_mean(critic(spread_states, agent.actor(spread_states)))),
+        "critic loss on minibatch": float(tf.reduce_mean(tf.square(bellman_targets - critic(batch[0], batch[1])))),
+    }
+
+
+actions_before = agent.actor(spread_states)
+q_spread_before = critic_copy(spread_states, actions_before)
+rows = {"before": measure(critic_copy)}
+for step in range(1, 11):
+    with tf.GradientTape() as tape:
+        loss = -tf.reduce_mean(critic_copy(states, agent.actor(states)))
+    gradients = tape.gradient(loss, critic_copy.trainable_variables)
+    copy_optimizer.apply_gradients(zip(gradients, critic_copy.trainable_variables))
+    if step in (1, 10):
+        rows[f"after {step} step{'s' if step > 1 else ''}"] = measure(critic_copy)
+q_rise = (critic_copy(spread_states, agent.actor(spread_states)) - q_spread_before).numpy()
+print(f"{'':<28}" + "".join(f"{column:>16}" for column in rows))
+for name in rows["before"]:
+    print(f"{name:<28}" + "".join(f"{row[name]:>16.3f}" for row in rows.values()))
+print(f"after 10 steps, Q rose for {np.mean(q_rise > 0):.0%} of the spread states (by {q_rise.min():.2f} to {q_rise.max():.2f})")
+print("largest change of any action:", float(tf.reduce_max(tf.abs(agent.actor(spread_states) - actions_before))))
+
+# %% [markdown]
+# The loss went down, and nothing got better. Q rose for every state, but the policy
+# did not change at all (the actions are bit for bit the same: the actor was not
+# touched), and the critic now disagrees far more with its Bellman targets: it has
+# become a worse estimate of the return. Minimising `-Q` over the critic's weights
+# fools the loss instead of improving the policy.
+#
+# For contrast, one real actor step (the same loss, the actor's variables, the
+# actor's learning rate) on a copy of the actor, with the critic fixed: here Q
+# rises *because the actions change*.
+
+# %%
+actor_copy = build_actor(Actor(agent.action_dim, agent.action_high, agent.action_low, agent.config.hidden_units,
+                               agent.config.layer_norm), agent.state_dim)  # fmt: skip
+actor_copy.set_weights(agent.actor.get_weights())
+actor_copy_optimizer = keras.optimizers.Adam(learning_rate=agent.config.actor_lr)
+q_before = float(tf.reduce_mean(agent.critic(states, actor_copy(states))))
+with tf.GradientTape() as tape:
+    loss = -tf.reduce_mean(agent.critic(states, actor_copy(states)))
+gradients = tape.gradient(loss, actor_copy.trainable_variables)
+actor_copy_optimizer.apply_gradients(zip(gradients, actor_copy.trainable_variables))
+moved = tf.abs(actor_copy(states) - agent.actor(states))
+print(f"one actor step: mean Q, minibatch {q_before:.3f} -> {float(tf.reduce_mean(agent.critic(states, actor_copy(states)))):.3f}")
+print(f"actions moved by {float(tf.reduce_mean(moved)):.3f} on average (largest {float(tf.reduce_max(moved)):.3f})")
+
+# %% [markdown]
+# That is why DDPG has two losses with two sets of variables. The critic learns
+# only from the Bellman targets (what the environment's rewards say), and the actor
+# only climbs the critic. Each is held fixed while the other moves.
+
+# %% [markdown]
+# ## Why DDPG is off-policy
+#
+# The **behaviour policy** is whatever chose the actions stored in the buffer: the
+# actor with noise, an older version of the actor, random actions during a warm-up.
+# A method is **on-policy** when its updates need data from the policy being
+# improved, and **off-policy** when it can learn from data that any behaviour policy
+# collected.
+#
+# **On-policy methods.** REINFORCE (Williams 1992) and PPO (Schulman et al. 2017)
+# use a *stochastic* policy `π_θ(a | s)`, a probability density over actions. Their
+# gradient is an average over actions drawn *from the current policy*,
+# `E_{a ~ π_θ}[ ∇_θ log π_θ(a | s) · (return) ]`. A transition whose action came from
+# another policy `b` is drawn from the wrong distribution. Reusing it needs an
+# **importance-sampling ratio** `π_θ(a | s) / b(a | s)` as a weight (PPO's
+# `π_new / π_old`, clipped). Each update changes `π_θ`, so old data soon carries
+# weights far from 1, or is thrown away.
+#
+# **DDPG.** Both of its losses avoid an average over the behaviour policy's actions:
+#
+# * the critic's target `y = r + γ (1 - terminated) Q'(s', μ'(s'))` uses the *target
+#   actor's* action at `s'`, not the action that the behaviour policy took next. And
+#   `Q(s, a)` is defined for the given `a`, whoever chose it. So a stored
+#   `(s, a, r, s')` is a valid example for the critic, whichever policy produced it;
+# * the actor's gradient is an average over *states* only; its action `μ_θ(s)` is
+#   computed fresh from the current actor.
+#
+# (The states do still come from older policies. Following Silver et al.'s
+# off-policy actor-critic, DDPG accepts that and averages over the buffer's states
+# without any correction.)
+#
+# The package's `bellman_targets` shows this in its signature. There is no argument
+# through which the behaviour policy could enter, and not even the stored action:
+
+# %%
+print("DDPGAgent.bellman_targets" + str(inspect.signature(DDPGAgent.bellman_targets)))
+source, first_line = inspect.getsourcelines(DDPGAgent.bellman_targets)
+module_file = DDPGAgent.__module__.replace(".", "/") + ".py"
+for offset, line in enumerate(source):
+    if "next_actions =" in line:
+        print(f"{module_file}, line {first_line + offset}: {line.strip()}")
+
+# %% [markdown]
+# Now take the 64 transitions of the minibatch. They were really collected by the
+# noisy actor during training, and we label them twice, with two behaviour policies
+# `b` that could have produced them: label A, "the current actor with wide Gaussian
+# noise, `b = N(μ(s), 0.5²)`", and label B, "uniformly random torques in [-2, 2]".
+# For each label we compute what DDPG's critic regresses on, and the weight
+# `π(a | s) / b(a | s)` that an on-policy method would need to use the transition
+# for improving the Gaussian policy `π(a | s) = N(μ(s), 0.2²)` (the current actor
+# with the agent's exploration noise). The densities are compared as logarithms,
+# since many of them are far too small for a float.
+
+# %%
+def log_gaussian(actions, means, stddev):
+    return -0.5 * ((actions - means) / stddev) ** 2 - np.log(stddev * np.sqrt(2 * np.pi))
+
+
+stored_actions = batch[1][:, 0].astype(np.float64)
+current_means = agent.actor(states).numpy()[:, 0].astype(np.float64)
+log_pi = log_gaussian(stored_actions, current_means, agent.noise_stddev)  # log π(a | s), the policy to improve
+log_behaviour = {
+    "A: actor + N(0, 0.5^2) noise": log_gaussian(stored_actions, current_means, 0.5),
+    "B: uniform in [-2, 2]": np.full(N, np.log(1 / 4.0)),
+}
+targets = {}
+for label, log_b in log_behaviour.items():
+    rewards, next_states, dones = batch[2], batch[3], batch[4]  # the same stored transitions, whatever the label
+    targets[label] = agent.bellman_targets(rewards, next_states, dones).numpy()
+    ratio = np.exp(log_pi - log_b)
+    print(f"{label:<29} on-policy weight pi/b: min {ratio.min():.2g}, median {np.median(ratio):.2g}, max {ratio.max():.2g}")
+labels = list(targets)
+print("DDPG Bellman targets identical under both labels:", np.array_equal(targets[labels[0]], targets[labels[1]]))
+
+# %% [markdown]
+# The Bellman targets are the same, bit for bit: the label has nowhere to go. The
+# weights an on-policy method would need differ from label to label, and they are
+# spread over many orders of magnitude, because the narrow Gaussian policy gives
+# almost no density to many of the stored torques. Weights that uneven make the
+# gradient estimate very noisy, which is why on-policy methods collect fresh data
+# after every few updates. DDPG replays the same transitions for many updates with
+# no correction, which is what makes its replay buffer (notebook 3) possible.
+#
+# (Prioritized experience replay, `prioritized_replay=True` in the package, does use
+# importance-sampling weights, but for a different reason: it draws transitions
+# from the buffer non-uniformly, and the weights undo that sampling bias. They have
+# nothing to do with the behaviour policy.)
+
+# %% [markdown]
+# ## The algorithm in one place
+#
+# DDPG as in Lillicrap et al.'s Algorithm 1, in our words, with the code that does
+# each line (files under `ddpg_tf/`):
+#
+# 1. Create an actor `μ` and a critic `Q` with random weights.
+#    `networks.py`: `Actor`, `Critic`, `build_actor`, `build_critic`, called by
+#    `agent.py` `DDPGAgent.__init__`.
+# 2. Create target networks `μ'`, `Q'` as exact copies of them.
+#    `agent.py` `DDPGAgent.__init__` (`set_weights` after building).
+# 3. Create an empty replay buffer. `replay_buffer.py` `ReplayBuffer`.
+# 4. For each episode (`training.py` `train`, its episode loop):
+#    1. start the exploration process afresh: `noise.py` `Exploration.end_episode`
+#       (reached through `DDPGAgent.end_episode`), which resets Ornstein-Uhlenbeck
+#       noise and redraws parameter noise;
+#    2. observe the first state: `env.reset` in `train`;
+#    3. for each step:
+#       1. act with `a = μ(s) + noise`, clipped to the bounds:
+#          `agent.py` `DDPGAgent.get_action` (noise from `noise.py` `Exploration.add_to`);
+#       2. take the action and observe `r`, `s'` and whether the episode
+#          terminated: `env.step` in `train`;
+#       3. store `(s, a, r, s', terminated)`: `replay_buffer.py` `ReplayBuffer.add`;
+#       4. draw a random minibatch of `N` transitions: `replay_buffer.py`
+#          `ReplayBuffer.sample` (the update itself draws through `sample_for_update`,
+#          called by `agent.py` `DDPGAgent.learn`);
+#       5. compute the targets `y_i = r_i + γ (1 - terminated_i) Q'(s'_i, μ'(s'_i))`:
+#          `agent.py` `DDPGAgent.bellman_targets` (the paper's line has no
+#          `(1 - terminated)`; notebook 4 shows why it matters);
+#       6. update the critic to minimise `(1/N) Σ_i (y_i - Q(s_i, a_i))²`:
+#          `agent.py` `DDPGAgent._train_step`;
+#       7. update the actor along the deterministic policy gradient,
+#          `(1/N) Σ_i ∇_a Q(s_i, a)|_{a=μ(s_i)} ∇_θ μ(s_i)` (this notebook):
+#          `agent.py` `DDPGAgent._actor_and_target_step`;
+#       8. move the target networks a fraction `τ` towards the online ones:
+#          `agent.py` `soft_update`, called in `_actor_and_target_step`.
+#
+# Steps 4–8 of the inner loop are one XLA-compiled call, `DDPGAgent.learn(n)`
+# (which does `n` of them; `DDPGAgent.update` is `learn(1)`), and `train` calls it
+# after every environment step.
+#
+# The package's options go beyond Algorithm 1, each after a later paper:
+# `prioritized_replay=True` (`prioritized_replay.py` `PrioritizedReplayBuffer`,
+# Schaul et al. 2015), `noise_type="parameter"` (`noise.py` `ParameterNoise`,
+# Plappert et al. 2017), `layer_norm=True` (Ba et al. 2016, used with parameter
+# noise by Plappert et al.), and TD3's `twin_critics`, `target_policy_noise` and
+# `policy_delay` (Fujimoto et al. 2018).
+
+# %% [markdown]
+# ## Summary
+#
+# * The actor maximises `J(θ) = E_s[Q(s, μ_θ(s))]`; its gradient is
+#   `E_s[∇_a Q(s, a)|_{a=μ(s)} ∇_θ μ_θ(s)]`. The loss `-mean Q(s, actor(s))`,
+#   differentiated with respect to the actor's variables only, computes exactly
+#   that: the two gradients above agree to float32 rounding.
+# * The critic must stay fixed in that step. Applied to the critic, the same loss
+#   raises every Q, leaves every action unchanged and ruins the fit to the Bellman
+#   targets.
+# * The Bellman target uses the target actor's action at `s'`, so it does not depend
+#   on who collected the transition: DDPG replays old data without
+#   importance-sampling ratios, which on-policy methods would need.
+#
+# ## References
+#
+# * D. Silver, G. Lever, N. Heess, T. Degris, D. Wierstra, M. Riedmiller (2014).
+#   *Deterministic Policy Gradient Algorithms.* ICML 2014.
+# * T. P. Lillicrap, J. J. Hunt, A. Pritzel, N. Heess, T. Erez, Y. Tassa, D. Silver,
+#   D. Wierstra (2015). *Continuous control with deep reinforcement learning.*
+#   arXiv:1509.02971 (ICLR 2016).
+# * T. Schaul, J. Quan, I. Antonoglou, D. Silver (2015). *Prioritized Experience
+#   Replay.* arXiv:1511.05952 (ICLR 2016).
+# * M. Plappert, R. Houthooft, P. Dhariwal, S. Sidor, R. Y. Chen, X. Chen, T. Asfour,
+#   P. Abbeel, M. Andrychowicz (2017). *Parameter Space Noise for Exploration.*
+#   arXiv:1706.01905 (ICLR 2018).
+# * J. L. Ba, J. R. Kiros, G. E. Hinton (2016). *Layer Normalization.*
+#   arXiv:1607.06450.
+# * S. Fujimoto, H. van Hoof, D. Meger (2018). *Addressing Function Approximation
+#   Error in Actor-Critic Methods* (TD3). ICML 2018, arXiv:1802.09477.
+# * R. J. Williams (1992). *Simple statistical gradient-following algorithms for
+#   connectionist reinforcement learning* (REINFORCE). Machine Learning 8.
+# * J. Schulman, F. Wolski, P. Dhariwal, A. Radford, O. Klimov (2017). *Proximal
+#   Policy Optimization Algorithms.* arXiv:1707.06347.
+# * OpenAI Spinning Up, *Deep Deterministic Policy Gradient*:
+#   https://spinningup.openai.com/en/latest/algorithms/ddpg.html
