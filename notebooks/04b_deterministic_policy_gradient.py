@@ -72,10 +72,13 @@ from ddpg_tf.networks import build_actor, build_critic
 #
 # Read together: "move the action in the direction in which Q rises, and move the
 # weights so that the action moves that way". This is the **deterministic policy
-# gradient** of Silver et al. (2014). Their theorem shows that, for a deterministic
-# policy, this is the gradient of the expected return; no averaging over random
-# actions is needed, only over states. DDPG (Lillicrap et al. 2015) uses it with
-# neural networks for both `μ` and `Q`.
+# gradient** of Silver et al. (2014). Their theorem says that, for a deterministic
+# policy, the gradient of the expected return has exactly this form, averaged over
+# the states the policy itself visits and with the policy's true action values in
+# place of `Q`. No average over random actions is needed, only over states. DDPG
+# (Lillicrap et al. 2015) uses it with neural networks for both `μ` and `Q`. The
+# `≈` stands for its two substitutions: the critic's estimate for the true values,
+# and a minibatch of buffer states for the states the current policy visits.
 
 # %% [markdown]
 # ## The actor's loss is that chain rule
@@ -293,9 +296,9 @@ print(f"actions moved by {float(tf.reduce_mean(moved)):.3f} on average (largest 
 # * the actor's gradient is an average over *states* only; its action `μ_θ(s)` is
 #   computed fresh from the current actor.
 #
-# (The states do still come from older policies. Following Silver et al.'s
-# off-policy actor-critic, DDPG accepts that and averages over the buffer's states
-# without any correction.)
+# (The states do still come from older policies. Like the off-policy deterministic
+# actor-critic of Silver et al., DDPG accepts that and averages over the buffer's
+# states without any correction.)
 #
 # The package's `bellman_targets` shows this in its signature. There is no argument
 # through which the behaviour policy could enter, and not even the stored action:
@@ -368,8 +371,10 @@ print("DDPG Bellman targets identical under both labels:", np.array_equal(target
 # 3. Create an empty replay buffer. `replay_buffer.py` `ReplayBuffer`.
 # 4. For each episode (`training.py` `train`, its episode loop):
 #    1. start the exploration process afresh: `noise.py` `Exploration.end_episode`
-#       (reached through `DDPGAgent.end_episode`), which resets Ornstein-Uhlenbeck
-#       noise and redraws parameter noise;
+#       (reached through `DDPGAgent.end_episode` after each episode). It resets
+#       Ornstein-Uhlenbeck noise (the paper's choice: noise correlated from one step
+#       to the next) and redraws parameter noise (a randomly perturbed copy of the
+#       actor, see below); the default Gaussian noise has nothing to reset;
 #    2. observe the first state: `env.reset` in `train`;
 #    3. for each step:
 #       1. act with `a = μ(s) + noise`, clipped to the bounds:
@@ -396,11 +401,16 @@ print("DDPG Bellman targets identical under both labels:", np.array_equal(target
 # after every environment step.
 #
 # The package's options go beyond Algorithm 1, each after a later paper:
-# `prioritized_replay=True` (`prioritized_replay.py` `PrioritizedReplayBuffer`,
-# Schaul et al. 2015), `noise_type="parameter"` (`noise.py` `ParameterNoise`,
-# Plappert et al. 2017), `layer_norm=True` (Ba et al. 2016, used with parameter
-# noise by Plappert et al.), and TD3's `twin_critics`, `target_policy_noise` and
-# `policy_delay` (Fujimoto et al. 2018).
+#
+# * `prioritized_replay=True`: replay transitions with large errors more often
+#   (`prioritized_replay.py` `PrioritizedReplayBuffer`; Schaul et al. 2015);
+# * `noise_type="parameter"`: explore by perturbing the actor's weights instead of
+#   its actions (`noise.py` `ParameterNoise`; Plappert et al. 2017);
+# * `layer_norm=True`: normalise each hidden layer's activations per sample (Ba et
+#   al. 2016), which Plappert et al. use so that weight perturbations act evenly
+#   across layers;
+# * `twin_critics`, `target_policy_noise` and `policy_delay`: the three changes of
+#   TD3, DDPG's successor (Fujimoto et al. 2018).
 
 # %% [markdown]
 # ## Summary
