@@ -188,6 +188,7 @@ with tf.GradientTape() as tape:
 critic_gradient = tape.gradient(actor_loss, critic_vars)
 for variable, gradient in zip(critic_vars, critic_gradient):
     print(f"{variable.path:<28} gradient norm {float(tf.norm(gradient)):8.4f}")
+print("gradient with respect to the output bias itself:", critic_gradient[-1].numpy().round(6).tolist())
 
 # %% [markdown]
 # Look at the last line, the critic's output bias: its gradient is exactly -1 (each
