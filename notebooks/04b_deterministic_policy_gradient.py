@@ -241,11 +241,13 @@ print(f"after 10 steps, Q rose for {np.mean(q_rise > 0):.0%} of the spread state
 print("largest change of any action:", float(tf.reduce_max(tf.abs(agent.actor(spread_states) - actions_before))))
 
 # %% [markdown]
-# The loss went down, and nothing got better. Q rose for every state, but the policy
-# did not change at all (the actions are bit for bit the same: the actor was not
-# touched), and the critic now disagrees far more with its Bellman targets: it has
-# become a worse estimate of the return. Minimising `-Q` over the critic's weights
-# fools the loss instead of improving the policy.
+# The loss went down, and nothing got better. In this run one step raised the mean
+# Q of the minibatch from -34.0 to -30.8, and ten steps to -10.1; Q rose for every
+# one of the 1000 spread states. But the policy did not change at all (the actions
+# are bit for bit the same: the actor was not touched), and the critic's loss on
+# its Bellman targets grew from 0.25 to about 610: it has become a far worse
+# estimate of the return. Minimising `-Q` over the critic's weights fools the loss
+# instead of improving the policy.
 #
 # For contrast, one real actor step (the same loss, the actor's variables, the
 # actor's learning rate) on a copy of the actor, with the critic fixed: here Q
@@ -266,6 +268,12 @@ print(f"one actor step: mean Q, minibatch {q_before:.3f} -> {float(tf.reduce_mea
 print(f"actions moved by {float(tf.reduce_mean(moved)):.3f} on average (largest {float(tf.reduce_max(moved)):.3f})")
 
 # %% [markdown]
+# The honest step gains far less: mean Q went from -34.016 to -34.015, with the
+# actions moving by 0.008 on average. But that gain is real, as far as the critic
+# knows: the actor now picks actions the critic scores higher. The critic's single
+# step above "gained" about 3 by rewriting the scores themselves. Left free, the
+# optimizer would take the cheap route.
+#
 # That is why DDPG has two losses with two sets of variables. The critic learns
 # only from the Bellman targets (what the environment's rewards say), and the actor
 # only climbs the critic. Each is held fixed while the other moves.
@@ -340,7 +348,8 @@ for label, log_b in log_behaviour.items():
     rewards, next_states, dones = batch[2], batch[3], batch[4]  # the same stored transitions, whatever the label
     targets[label] = agent.bellman_targets(rewards, next_states, dones).numpy()
     ratio = np.exp(log_pi - log_b)
-    print(f"{label:<29} on-policy weight pi/b: min {ratio.min():.2g}, median {np.median(ratio):.2g}, max {ratio.max():.2g}")
+    print(f"{label:<29} on-policy weight pi/b: min {ratio.min():.2g}, median {np.median(ratio):.2g}, "
+          f"max {ratio.max():.2g}; {np.sum(ratio < 0.01)} of {N} below 0.01")  # fmt: skip
 labels = list(targets)
 print("DDPG Bellman targets identical under both labels:", np.array_equal(targets[labels[0]], targets[labels[1]]))
 
@@ -348,7 +357,7 @@ print("DDPG Bellman targets identical under both labels:", np.array_equal(target
 # The Bellman targets are the same, bit for bit: the label has nowhere to go. The
 # weights an on-policy method would need differ from label to label, and they are
 # spread over many orders of magnitude, because the narrow Gaussian policy gives
-# almost no density to many of the stored torques. Weights that uneven make the
+# almost no density to the stored torques far from its mean. Weights that uneven make the
 # gradient estimate very noisy, which is why on-policy methods collect fresh data
 # after every few updates. DDPG replays the same transitions for many updates with
 # no correction, which is what makes its replay buffer (notebook 3) possible.
