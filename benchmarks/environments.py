@@ -136,7 +136,7 @@ def plot(runs: list[dict[str, Any]], path: Path) -> None:
                       label=f"{algorithm} seed {r['seed']}")  # fmt: skip
         zoo = SETTINGS[env_id]["zoo"]
         if zoo is not None:
-            axes.axhline(zoo["mean"], color="grey", linestyle="--", label=f"rl-zoo at {zoo['steps'] // 1000}k")
+            axes.axhline(zoo["mean"], color="grey", linestyle="--", label=f"rl-zoo DDPG at {zoo['steps'] // 1000}k")
         axes.set_title(env_id, fontsize=10)
         axes.set_xlabel("Environment steps (thousands)")
         axes.set_ylabel("Episode return (avg of 10)")
