@@ -8,7 +8,13 @@ learner's code and is reported with its type and message.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import contextlib
+import functools
+from collections.abc import Callable, Iterator
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from ddpg_tf.agent import DDPGAgent
 
 
 def check(task: str, test: Callable[[], object]) -> bool:
@@ -35,3 +41,30 @@ def is_done(function: Callable[..., object], *args: object, **kwargs: object) ->
     except NotImplementedError:
         return False
     return True
+
+
+@contextlib.contextmanager
+def agents_made() -> Iterator[list[DDPGAgent]]:
+    """Collect every ``DDPGAgent`` built inside the block.
+
+    A check can then look at how the learner's code built its agent (the
+    hyperparameters it got, the transitions it stored), which the return value
+    alone may not reveal: a forgotten ``**hyperparameters`` still returns a
+    plausible score. The class is patched for the block only, so the learner's
+    code is found however it refers to the class.
+    """
+    from ddpg_tf.agent import DDPGAgent
+
+    made: list[DDPGAgent] = []
+    original = DDPGAgent.__init__
+
+    @functools.wraps(original)
+    def recording_init(self: DDPGAgent, *args: object, **kwargs: object) -> None:
+        original(self, *args, **kwargs)
+        made.append(self)
+
+    DDPGAgent.__init__ = recording_init  # type: ignore[method-assign]
+    try:
+        yield made
+    finally:
+        DDPGAgent.__init__ = original  # type: ignore[method-assign]
