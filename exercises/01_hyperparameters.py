@@ -44,7 +44,7 @@ from IPython.display import display
 
 from ddpg_tf import DDPGAgent, test_agent, train
 from ddpg_tf.course import budget
-from ddpg_tf.exercise import check
+from ddpg_tf.exercise import agents_made, check
 from ddpg_tf.sweep import plot_sweep, summarise
 
 EPISODES = budget(40, 1)
@@ -68,16 +68,32 @@ def final_test_return(hyperparameters: dict, seed: int, episodes: int = EPISODES
 
 # %%
 def check_final_test_return():
-    first = final_test_return({}, seed=0, episodes=1)
-    assert isinstance(first, float), f"return a float, got {type(first).__name__}"
+    # jit_compile=False: no XLA compilation, so these short runs start about three times faster.
+    changed = {"actor_lr": 0.01, "noise_stddev": 0.5, "jit_compile": False}
+    with agents_made() as made:
+        first = final_test_return(changed, seed=3, episodes=2)
+    assert isinstance(first, float), f"return a float (float(np.mean(...))), got {type(first).__name__}"
     assert -2000 < first <= 0, f"a Pendulum return lies between about -1700 and 0, got {first}"
-    again = final_test_return({}, seed=0, episodes=1)
-    assert again == first, f"the same seed gave {first} and {again}: seed the agent and the environment"
-    other = final_test_return({"noise_stddev": 0.0}, seed=1, episodes=1)
-    assert other != first, "another seed and setting gave the same return: are they passed on?"
+    assert made, "final_test_return should build its own fresh agent, DDPGAgent.from_env(...)"
+    agent = made[-1]
+    got = {name: agent.hyperparameters[name] for name in ("actor_lr", "noise_stddev")}
+    assert got == {"actor_lr": 0.01, "noise_stddev": 0.5}, (
+        f"final_test_return({changed}, ...) built an agent with {got}: pass the hyperparameters to the "
+        "agent, DDPGAgent.from_env(env, seed=seed, **hyperparameters)"
+    )
+    assert agent.seed == 3, f"seed=3 built an agent with seed {agent.seed}: DDPGAgent.from_env(env, seed=seed, ...)"
+    assert len(agent.buffer) == 400, (
+        f"episodes=2 should train 2 episodes of 200 steps, but the agent stored {len(agent.buffer)} transitions: "
+        "train(..., num_episodes=episodes, ...)"
+    )
+    again = final_test_return(changed, seed=3, episodes=2)
+    assert again == first, (
+        f"the same call gave {first:.3f} and then {again:.3f}: pass seed=seed to train, "
+        "and seed=10_000 + seed to test_agent"
+    )
 
 
-check("Task 1: final_test_return", check_final_test_return)
+ok_task1 = check("Task 1: final_test_return", check_final_test_return)
 
 # %% [markdown]
 # ## Task 2: the sweep loop
@@ -101,25 +117,37 @@ def run_sweep(values: dict, seeds: list, evaluate=final_test_return) -> list[dic
 def check_run_sweep():
     calls = []
 
+    def score(hyperparameters, seed):
+        return -100.0 * seed - 1000 * sum(hyperparameters.values())
+
     def fake_evaluate(hyperparameters, seed):
         calls.append((dict(hyperparameters), seed))
-        return -100.0 * seed - 1000 * sum(hyperparameters.values())
+        return score(hyperparameters, seed)
 
     values = {"tau": [0.001, 0.005], "noise_stddev": [0.2, 0.5]}
     records = run_sweep(values, [0, 1], evaluate=fake_evaluate)
     assert isinstance(records, list), f"return a list of records, got {type(records).__name__}"
+    keys = {"parameter", "value", "seed", "final_return"}
+    assert all(isinstance(r, dict) and set(r) == keys for r in records), (
+        f"each record should be a dict with the keys {sorted(keys)}, got {records[:2]}"
+    )
     order = [(r["parameter"], r["value"], r["seed"]) for r in records]
     expected = [(name, value, seed) for name, vs in values.items() for value in vs for seed in (0, 1)]
     assert order == expected, f"records should come as {expected}, got {order}"
-    assert records[0]["final_return"] == -1.0, "each record's final_return is what evaluate returned for it"
     assert len(calls) == 6, (
-        f"evaluate ran {len(calls)} times; the 8 records need 6 distinct runs "
+        f"evaluate ran {len(calls)} times with {calls}; the 8 records need 6 distinct runs "
         "(tau=0.005 and noise_stddev=0.2 are both the defaults, {}, on each seed)"
     )
-    assert ({}, 0) in calls, "a default value should be evaluated as the plain defaults, {}"
+    assert ({}, 0) in calls, f"a default value should be evaluated as the plain defaults, {{}}; the calls were {calls}"
+    returns = [r["final_return"] for r in records]
+    wanted = [score({} if value == DEFAULTS[name] else {name: value}, seed) for name, value, seed in order]
+    assert returns == wanted, (
+        f"each record's final_return should be what evaluate returned for its setting and seed: "
+        f"expected {wanted}, got {returns}"
+    )
 
 
-check("Task 2: run_sweep", check_run_sweep)
+ok_task2 = check("Task 2: run_sweep", check_run_sweep)
 
 # %% [markdown]
 # ## The sweep
@@ -135,11 +163,11 @@ VALUES = budget(
      "tau": [0.001, 0.005, 0.05], "noise_stddev": [0.05, 0.2, 0.5]},
     {"actor_lr": [0.001, 0.01], "critic_lr": [0.002, 0.02], "tau": [0.005, 0.05], "noise_stddev": [0.2, 0.5]},
 )
-try:
+if ok_task1 and ok_task2:
     records = run_sweep(VALUES, SEEDS)
-except NotImplementedError:
+else:
     records = None
-    print("Finish tasks 1 and 2 to run the sweep.")
+    print("Tasks 1 and 2 are not both [correct] yet: the sweep, its table and its plot wait for them.")
 
 # %%
 if records is not None:

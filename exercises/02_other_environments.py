@@ -58,24 +58,50 @@ def describe(env_id: str, **env_kwargs) -> dict:
 
 # %%
 def check_describe():
-    lander = describe("LunarLander-v3", continuous=True)
+    try:
+        lander = describe("LunarLander-v3", continuous=True)
+    except IndexError as error:
+        raise AssertionError(
+            f"describe('LunarLander-v3', continuous=True) failed with IndexError: {error}. Pass **env_kwargs on "
+            "to gym.make: without continuous=True LunarLander's actions are discrete, and a Discrete space's "
+            "shape is ()"
+        ) from None
     assert isinstance(lander, dict), f"return a dict, got {type(lander).__name__}"
-    assert lander["state_dim"] == 8 and lander["action_dim"] == 2, f"LunarLander has 8 and 2, got {lander}"
-    assert lander["low"] == [-1.0, -1.0] and lander["high"] == [1.0, 1.0], f"bounds are [-1, 1], got {lander}"
+    keys = {"state_dim", "action_dim", "low", "high", "time_limit"}
+    assert set(lander) == keys, f"the dict should have the keys {sorted(keys)}, got {sorted(lander)}"
+    sizes = (lander["state_dim"], lander["action_dim"])
+    assert sizes == (8, 2), (
+        f"LunarLander's state_dim and action_dim are 8 and 2 (ints: observation_space.shape[0] and "
+        f"action_space.shape[0]), got {sizes}"
+    )
+    for key in ("low", "high"):
+        assert isinstance(lander[key], list), (
+            f"'{key}' should be a list of floats, e.g. [float(x) for x in env.action_space.{key}], "
+            f"got {type(lander[key]).__name__} {lander[key]!r}"
+        )
+    bounds = (lander["low"], lander["high"])
+    assert bounds == ([-1.0, -1.0], [1.0, 1.0]), (
+        f"LunarLander's low and high are [-1.0, -1.0] and [1.0, 1.0] (env.action_space.low and .high), got {bounds}"
+    )
     walker = describe("BipedalWalker-v3")
-    assert walker["time_limit"] == 1600, f"BipedalWalker is cut off at 1600 steps, got {walker['time_limit']}"
+    assert walker["time_limit"] == 1600, (
+        f"BipedalWalker is cut off at 1600 steps (env.spec.max_episode_steps), got {walker['time_limit']!r}"
+    )
+    car = describe("MountainCarContinuous-v0")
+    assert (car["state_dim"], car["time_limit"]) == (2, 999), (
+        f"MountainCarContinuous has state_dim 2 and time limit 999, got {car['state_dim']!r} and {car['time_limit']!r}"
+    )
 
 
-check("Task 1: describe", check_describe)
+ok_task1 = check("Task 1: describe", check_describe)
 
 # %%
-for env_id, kwargs in [("Pendulum-v1", {}), ("MountainCarContinuous-v0", {}),
-                       ("LunarLander-v3", {"continuous": True}), ("BipedalWalker-v3", {})]:
-    try:
+if ok_task1:
+    for env_id, kwargs in [("Pendulum-v1", {}), ("MountainCarContinuous-v0", {}),
+                           ("LunarLander-v3", {"continuous": True}), ("BipedalWalker-v3", {})]:
         print(f"{env_id:>26}: {describe(env_id, **kwargs)}")
-    except NotImplementedError:
-        print("Finish task 1 to see the four environments side by side.")
-        break
+else:
+    print("Task 1 is not [correct] yet: finish it to see the four environments side by side.")
 
 # %% [markdown]
 # ## Task 2: exploration for the mountain car
@@ -117,14 +143,15 @@ def exploration_range(agent_settings: dict, seeds=(0, 1, 2), episodes: int = 5) 
 def check_mountain_car_settings():
     settings = mountain_car_settings()
     assert isinstance(settings, dict), f"return a dict of DDPGAgent arguments, got {type(settings).__name__}"
+    DDPGAgent(2, 1, 1.0, hidden_units=(4,), **settings)  # a misspelt argument fails here, before the long run
     span = exploration_range(settings)
     assert span >= 1.0, (
-        f"the car's positions span {span:.2f} of the 1.8 wide track (the tutorial's noise: about 0.4); "
-        "it needs 1.0 or more to rock up the hills"
+        f"with {settings} the car's positions span {span:.2f} of the 1.8 wide track (the tutorial's noise: "
+        "about 0.4); it needs 1.0 or more to rock up the hills: noise that keeps pushing one way for many steps"
     )
 
 
-check("Task 2: mountain_car_settings", check_mountain_car_settings)
+ok_task2 = check("Task 2: mountain_car_settings", check_mountain_car_settings)
 
 # %% [markdown]
 # ## Task 3: a budget in environment steps
@@ -136,6 +163,11 @@ check("Task 2: mountain_car_settings", check_mountain_car_settings)
 # episodes on seeds `10_000 + seed` onwards. Return a dict with `history` (the episode
 # returns), `steps` (the step count after each episode), `test_mean` and `seconds` (the
 # training wall time).
+#
+# Mind that `train` also stops after `num_episodes` episodes, **200 by default**, whichever
+# limit comes first: for a budget in steps, pass a `num_episodes` so large that only
+# `max_total_steps` ends the run (e.g. `10**9`). The `info` dict given to `on_episode_end`
+# holds the step count so far as `info["steps"]`.
 
 # %%
 def train_for_steps(env_id: str, env_kwargs: dict, agent_settings: dict, steps: int, warmup_steps: int = 0,
@@ -146,14 +178,30 @@ def train_for_steps(env_id: str, env_kwargs: dict, agent_settings: dict, steps: 
 
 # %%
 def check_train_for_steps():
-    run = train_for_steps("Pendulum-v1", {}, {}, steps=250, test_episodes=1)
+    fast = {"jit_compile": False}  # no XLA compilation: these short runs start about three times faster
+    run = train_for_steps("Pendulum-v1", {}, fast, steps=250, test_episodes=1)
     assert isinstance(run, dict), f"return a dict, got {type(run).__name__}"
-    assert len(run["history"]) == 2, f"250 steps of 200-step episodes end after 2 episodes, got {len(run['history'])}"
-    assert run["steps"] == [200, 400], f"steps after each episode should be [200, 400], got {run['steps']}"
-    assert -2000 < run["test_mean"] <= 0 and run["seconds"] > 0, f"implausible test_mean or seconds: {run}"
+    assert len(run["history"]) == 2, (
+        f"250 steps of 200-step episodes end after 2 episodes (train finishes the episode it is in), "
+        f"got {len(run['history'])}: pass max_total_steps=steps"
+    )
+    assert run["steps"] == [200, 400], (
+        f"'steps' should be the total step count after each episode, [200, 400], got {run['steps']}: "
+        "collect info['steps'] in on_episode_end"
+    )
+    assert -2000 < run["test_mean"] <= 0 and run["seconds"] > 0, (
+        f"a Pendulum test_mean lies in about -1700 to 0 and seconds above 0, got test_mean "
+        f"{run['test_mean']!r} and seconds {run['seconds']!r}"
+    )
+    short = train_for_steps("Pendulum-v1", {}, fast, steps=230, max_steps=1, test_episodes=1)
+    assert len(short["history"]) == 230 and short["steps"][-1] == 230, (
+        f"with max_steps=1 a budget of 230 steps is 230 one-step episodes; got {len(short['history'])} episodes "
+        f"and {short['steps'][-1] if short['steps'] else 0} steps: pass max_steps on to train, and a num_episodes "
+        "large enough (train stops after 200 episodes by default) that max_total_steps ends the run"
+    )
 
 
-check("Task 3: train_for_steps", check_train_for_steps)
+ok_task3 = check("Task 3: train_for_steps", check_train_for_steps)
 
 # %% [markdown]
 # ## Defaults against what it takes
@@ -186,8 +234,8 @@ RUNS = {
     "BipedalWalker-v3": ({}, budget(60_000, 300)),
 }
 results = {}
-for env_id, (env_kwargs, steps) in RUNS.items():
-    try:
+if ok_task2 and ok_task3:
+    for env_id, (env_kwargs, steps) in RUNS.items():
         settings, warmup = changed_settings(env_id)
         for arm, (agent_settings, warmup_steps) in {"defaults": ({}, 0),
                                                     "changed": (settings, budget(warmup, 100))}.items():
@@ -197,9 +245,8 @@ for env_id, (env_kwargs, steps) in RUNS.items():
             print(f"{env_id:>26} {arm:>8}: {len(run['history']):4d} episodes, {run['steps'][-1]:6d} steps, "
                   f"{run['seconds']:5.0f} s; last-10 average {np.mean(run['history'][-10:]):8.1f}, "
                   f"test mean {run['test_mean']:8.1f}")
-    except NotImplementedError:
-        print("Finish tasks 2 and 3 to run the comparison.")
-        break
+else:
+    print("Tasks 2 and 3 are not both [correct] yet: the comparison and its plot wait for them.")
 
 # %%
 if results:

@@ -32,7 +32,7 @@
 # **Your tasks**
 #
 # 1. `TinySumTree`: `update(index, value)`, `total()` and `find(value)` over a sum tree.
-# 2. `importance_weights(probabilities, buffer_size, beta)`.
+# 2. `importance_weights(probabilities, buffer_size, beta, min_probability)`.
 # 3. `adapt_param_stddev(param_stddev, distance, target, adoption)`.
 #
 # Check cells after each task say whether it is right. The comparison at the end uses the
@@ -84,23 +84,44 @@ def check_sum_tree():
     priorities = np.array([1.0, 0.0, 2.0, 3.0, 0.5, 1.5])
     for i, p in enumerate(priorities):
         tree.update(i, p)
-    assert np.isclose(tree.total(), priorities.sum()), f"total() should be {priorities.sum()}, got {tree.total()}"
+    leaves = tree.nodes[tree.leaves:tree.leaves + 6]
+    assert np.allclose(leaves, priorities), (
+        f"after update(i, p) for each leaf, nodes[leaves:leaves + 6] should be {priorities}, got {leaves}: "
+        "leaf k is node leaves + k"
+    )
+    assert np.isclose(tree.total(), priorities.sum()), (
+        f"total() (the root, nodes[1]) should be {priorities.sum()}, got {tree.total()}: "
+        "does update fix every node on the way up, the root included?"
+    )
     internal = np.arange(1, tree.leaves)
-    assert np.allclose(tree.nodes[internal], tree.nodes[2 * internal] + tree.nodes[2 * internal + 1]), (
-        "every internal node should hold the sum of its two children"
+    sums = tree.nodes[2 * internal] + tree.nodes[2 * internal + 1]
+    assert np.allclose(tree.nodes[internal], sums), (
+        f"every internal node should hold the sum of its two children: nodes[1:{tree.leaves}] should be "
+        f"{sums}, got {tree.nodes[internal]}"
     )
     tree.update(3, 0.25)
-    assert np.isclose(tree.total(), 5.25), "after update(3, 0.25) the total should be 5.25"
+    assert np.isclose(tree.total(), 5.25), (
+        f"after update(3, 0.25), replacing 3.0, the total should be 5.25, got {tree.total()}: "
+        "update sets the leaf to the new value and recomputes the sums above it"
+    )
     cases = {0.0: 0, 0.99: 0, 1.0: 2, 2.99: 2, 3.1: 3, 3.3: 4, 3.8: 5, 5.2: 5}
     found = {v: tree.find(v) for v in cases}
-    assert found == cases, f"find() should give {cases}, got {found}"
+    wrong = {v: found[v] for v in cases if found[v] != cases[v]}
+    assert not wrong, (
+        f"with leaves {[1.0, 0.0, 2.0, 0.25, 0.5, 1.5]}, find(value) should give {cases}; these differ: {wrong}. "
+        "Go left when value < the left child's sum, else subtract that sum and go right; return the leaf "
+        "index (node - leaves), not the node number"
+    )
     rng = np.random.default_rng(0)  # sampling by find(uniform * total) follows the priorities
     draws = np.bincount([tree.find(v) for v in rng.random(20000) * tree.total()], minlength=6)
     expected = np.array([1.0, 0.0, 2.0, 0.25, 0.5, 1.5]) / 5.25
-    assert np.allclose(draws / draws.sum(), expected, atol=0.015), f"sampling frequencies {draws / draws.sum()}"
+    assert np.allclose(draws / draws.sum(), expected, atol=0.015), (
+        f"find(uniform * total) should sample each leaf in proportion to its priority, {np.round(expected, 3)}; "
+        f"the frequencies were {np.round(draws / draws.sum(), 3)}"
+    )
 
 
-check("Task 1: TinySumTree", check_sum_tree)
+ok_task1 = check("Task 1: TinySumTree", check_sum_tree)
 
 # %% [markdown]
 # ## Task 2: importance-sampling weights
@@ -121,9 +142,19 @@ def importance_weights(probabilities: np.ndarray, buffer_size: int, beta: float,
 def check_importance_weights():
     p = np.array([0.1, 0.2, 0.4])
     w = importance_weights(p, buffer_size=5, beta=1.0, min_probability=0.1)
-    assert np.allclose(w, [1.0, 0.5, 0.25]), f"with beta=1 the weights should be [1, 0.5, 0.25], got {w}"
+    assert np.shape(w) == (3,), f"one weight per probability: expected shape (3,), got {np.shape(w)}"
+    assert np.allclose(w, [1.0, 0.5, 0.25]), (
+        f"for probabilities {p}, N = 5, beta = 1 and min_probability 0.1 the weights should be [1, 0.5, 0.25], "
+        f"got {w}: w_i = (N P(i))^-beta, divided by the weight of min_probability, (N min_probability)^-beta"
+    )
     w0 = importance_weights(p, buffer_size=5, beta=0.0, min_probability=0.1)
-    assert np.allclose(w0, 1.0), "with beta=0 there is no correction: every weight is 1"
+    assert np.allclose(w0, 1.0), f"with beta=0 there is no correction: every weight should be 1, got {w0}"
+    w_half = importance_weights(np.array([0.05, 0.4]), buffer_size=10, beta=0.5, min_probability=0.02)
+    assert np.allclose(w_half, [np.sqrt(0.4), np.sqrt(0.05)]), (
+        f"for probabilities [0.05, 0.4], N = 10, beta = 0.5 and min_probability 0.02 the weights should be "
+        f"{np.round([np.sqrt(0.4), np.sqrt(0.05)], 4)}, got {np.round(w_half, 4)}: divide by the weight of "
+        "min_probability (the largest possible weight), not by the largest weight in this batch"
+    )
     from ddpg_tf import PrioritizedReplayBuffer
 
     buffer = PrioritizedReplayBuffer(8, state_dim=1, action_dim=1, seed=0, alpha=1.0, beta=0.7)
@@ -134,10 +165,15 @@ def check_importance_weights():
     probabilities = buffer.tree[indices[0]] / buffer.tree.total
     minimum = buffer.tree[np.arange(8)].min() / buffer.tree.total
     mine = importance_weights(probabilities, 8, 0.7, minimum)
-    assert np.allclose(mine, package_weights[0, :, 0], rtol=1e-5), "your weights differ from the package's"
+    theirs = package_weights[0, :, 0]
+    assert np.allclose(mine, theirs, rtol=1e-5), (
+        f"on a batch from the package's PrioritizedReplayBuffer (N = 8, beta = 0.7, min_probability "
+        f"{minimum:.4f}, probabilities {np.round(probabilities, 4)}) your weights are {np.round(mine, 4)}, "
+        f"the package's {np.round(theirs, 4)}: check the sign of the exponent and what you divide by"
+    )
 
 
-check("Task 2: importance_weights", check_importance_weights)
+ok_task2 = check("Task 2: importance_weights", check_importance_weights)
 
 # %% [markdown]
 # ## Task 3: adapting the parameter noise
@@ -155,8 +191,18 @@ def adapt_param_stddev(param_stddev: float, distance: float, target: float, adop
 
 # %%
 def check_adapt():
-    assert np.isclose(adapt_param_stddev(0.1, 0.5, 0.2), 0.1 / 1.01), "too far from the actor: shrink"
-    assert np.isclose(adapt_param_stddev(0.1, 0.1, 0.2), 0.1 * 1.01), "too close to the actor: grow"
+    far = adapt_param_stddev(0.1, 0.5, 0.2)
+    assert np.isclose(far, 0.1 / 1.01), (
+        f"distance 0.5 is above the target 0.2, so the scale should shrink: 0.1 / 1.01 = {0.1 / 1.01:.6f}, got {far}"
+    )
+    close = adapt_param_stddev(0.1, 0.1, 0.2)
+    assert np.isclose(close, 0.1 * 1.01), (
+        f"distance 0.1 is below the target 0.2, so the scale should grow: 0.1 * 1.01 = {0.1 * 1.01:.6f}, got {close}"
+    )
+    slow = adapt_param_stddev(0.1, 0.5, 0.2, adoption=1.5)
+    assert np.isclose(slow, 0.1 / 1.5), (
+        f"with adoption=1.5 the shrunk scale should be 0.1 / 1.5 = {0.1 / 1.5:.6f}, got {slow}: use the argument"
+    )
     # Closing the loop on a real agent: the distance should settle near the target.
     agent = DDPGAgent(3, 1, 2.0, hidden_units=(32, 32), noise_type="parameter", noise_stddev=0.3, seed=0)
     rng = np.random.default_rng(0)
@@ -168,10 +214,13 @@ def check_adapt():
         agent.noise.param_stddev = sigma
         agent._perturb_actor()  # a fresh perturbation at the new scale, as at each episode's end
     distance = np.mean([agent.perturbation_distance(64) for _ in range(5)])
-    assert 0.15 < distance < 0.6, f"after adapting, the distance should be near 0.3, it is {distance:.3f}"
+    assert 0.15 < distance < 0.6, (
+        f"after 400 adaptations toward the target 0.3 the distance should be near 0.3 (0.15 to 0.6), "
+        f"it is {distance:.3f} with param_stddev {sigma:.4g}"
+    )
 
 
-check("Task 3: adapt_param_stddev", check_adapt)
+ok_task3 = check("Task 3: adapt_param_stddev", check_adapt)
 
 # %% [markdown]
 # ## The comparison

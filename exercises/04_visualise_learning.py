@@ -28,7 +28,7 @@
 #    stores, every `every` episodes, the Q curve and the actor's action for each state.
 #
 # Each task has a check cell below it that says whether your code is right. The plots at
-# the end use your two functions; they run once both checks pass.
+# the end use your two functions; they run once both checks say `[correct]`.
 
 # %%
 import gymnasium as gym
@@ -37,7 +37,7 @@ import numpy as np
 
 from ddpg_tf import DDPGAgent, train
 from ddpg_tf.course import budget
-from ddpg_tf.exercise import check, is_done
+from ddpg_tf.exercise import check
 
 # %% [markdown]
 # ## Task 1: Q against the action
@@ -60,18 +60,30 @@ def check_q_curve():
     agent = DDPGAgent(3, 2, action_high=[1.5, 1.0], action_low=[-0.5, 0.0], hidden_units=(16,), seed=0)
     state = np.array([0.2, -0.4, 1.0], np.float32)
     actions, q_values = q_curve(agent, state, num_points=11)
-    assert np.shape(actions) == (11, 2), f"actions should have shape (11, 2), got {np.shape(actions)}"
-    assert np.shape(q_values) == (11,), f"Q values should have shape (11,), got {np.shape(q_values)}"
+    assert np.shape(actions) == (11, 2), (
+        f"for num_points=11 and 2 action dimensions, actions should have shape (11, 2), got {np.shape(actions)}"
+    )
+    assert np.shape(q_values) == (11,), (
+        f"Q values should have shape (11,), one per action, got {np.shape(q_values)}: "
+        "the critic returns shape (11, 1), take its column 0"
+    )
     assert np.isclose(actions[0, 0], -0.5) and np.isclose(actions[-1, 0], 1.5), (
-        f"the sweep should run over the agent's bounds [-0.5, 1.5], it runs over [{actions[0, 0]}, {actions[-1, 0]}]"
+        f"this agent's first action dimension has bounds [-0.5, 1.5], your sweep runs over "
+        f"[{actions[0, 0]:g}, {actions[-1, 0]:g}]: use agent.action_low[0] and agent.action_high[0]"
     )
     held = agent.get_action(state, add_noise=False)[1]
-    assert np.allclose(actions[:, 1], held), "the other action dimensions should stay at the actor's choice"
+    assert np.allclose(actions[:, 1], held), (
+        f"the second action dimension should stay at the actor's noise-free choice {held:.4f} "
+        f"(agent.get_action(state, add_noise=False)), got {np.round(actions[:3, 1], 4)}..."
+    )
     expected = agent.critic(np.tile(state, (11, 1)), np.asarray(actions, np.float32)).numpy()[:, 0]
-    assert np.allclose(q_values, expected, atol=1e-5), "the Q values are not the critic's for these actions"
+    assert np.allclose(q_values, expected, atol=1e-5), (
+        f"the Q values are not the critic's for the state and your actions: expected "
+        f"{np.round(expected[:3], 5)}..., got {np.round(np.ravel(q_values)[:3], 5)}..."
+    )
 
 
-check("Task 1: q_curve", check_q_curve)
+ok_task1 = check("Task 1: q_curve", check_q_curve)
 
 # %% [markdown]
 # ## Task 2: snapshots during training
@@ -94,21 +106,48 @@ def record_snapshots(agent: DDPGAgent, states: np.ndarray, every: int = 10, num_
 # %%
 def check_record_snapshots():
     env = gym.make("Pendulum-v1")
-    agent = DDPGAgent.from_env(env, hidden_units=(16,), seed=0)
+    agent = DDPGAgent.from_env(env, hidden_units=(16,), seed=0, jit_compile=False)  # no XLA: starts faster
     states = np.array([[1.0, 0.0, 0.0], [-1.0, 0.0, 0.0]], np.float32)
     callback, snapshots = record_snapshots(agent, states, every=2, num_points=5)
     train(agent, env, num_episodes=5, max_steps=30, batch_size=16, seed=0, verbose=False, on_episode_end=callback)
-    assert [s["episode"] for s in snapshots] == [0, 2, 4], (
-        f"expected snapshots at episodes [0, 2, 4], got {[s['episode'] for s in snapshots]}"
+    assert isinstance(snapshots, list) and all(isinstance(s, dict) for s in snapshots), (
+        "record_snapshots should return the callback and the list of dicts the callback appends to"
+    )
+    assert [s.get("episode") for s in snapshots] == [0, 2, 4], (
+        f"with every=2 over 5 episodes (0 to 4) the snapshots should be at episodes [0, 2, 4], "
+        f"got {[s.get('episode') for s in snapshots]}"
     )
     first, last = snapshots[0], snapshots[-1]
-    assert np.shape(first["q"]) == (2, 5), f"'q' should have shape (2, 5), got {np.shape(first['q'])}"
-    assert np.shape(first["chosen"]) == (2,), f"'chosen' should have shape (2,), got {np.shape(first['chosen'])}"
-    assert np.allclose(first["actions"], np.linspace(-2, 2, 5)), "'actions' should be the swept torques"
-    assert not np.allclose(first["q"], last["q"]), "the snapshots should be copies taken as training goes on"
+    assert np.shape(first["q"]) == (2, 5), (
+        f"'q' should have shape (2, 5): one curve of 5 points per state, got {np.shape(first['q'])}"
+    )
+    assert np.shape(first["actions"]) == (5,), (
+        f"'actions' should have shape (5,): the swept values of the first action dimension only, got "
+        f"{np.shape(first['actions'])}: q_curve returns shape (num_points, action_dim), take its column 0"
+    )
+    assert np.allclose(first["actions"], np.linspace(-2, 2, 5)), (
+        f"'actions' should be the swept torques {np.linspace(-2, 2, 5)}, got {first['actions']}"
+    )
+    assert np.shape(first["chosen"]) == (2,), (
+        f"'chosen' should have shape (2,): the first action dimension for each state, got {np.shape(first['chosen'])}"
+    )
+    actor = np.array([agent.get_action(s, add_noise=False)[0] for s in states])
+    assert np.allclose(last["chosen"], actor, atol=1e-5), (
+        f"'chosen' at the last snapshot should be the actor's noise-free actions {np.round(actor, 4)}, "
+        f"got {np.round(last['chosen'], 4)} (agent.get_action(state, add_noise=False))"
+    )
+    curves = np.stack([q_curve(agent, s, 5)[1] for s in states])
+    assert np.allclose(last["q"], curves, atol=1e-4), (
+        f"'q' at the last snapshot should be each state's q_curve {np.round(curves, 3).tolist()}, "
+        f"got {np.round(last['q'], 3).tolist()}"
+    )
+    assert not np.allclose(first["q"], last["q"]), (
+        "the first and last snapshots hold the same Q values: store a new array at each snapshot, "
+        "not a reference to one array that changes"
+    )
 
 
-check("Task 2: record_snapshots", check_record_snapshots)
+ok_task2 = check("Task 2: record_snapshots", check_record_snapshots)
 
 # %% [markdown]
 # ## Watching the critic learn
@@ -116,7 +155,10 @@ check("Task 2: record_snapshots", check_record_snapshots)
 # Three states of the pendulum: hanging down and still, horizontal and falling, and
 # upright and still. The run below trains the tutorial's agent (seed 0) and takes a
 # snapshot every few episodes; the plot draws each state's Q curve at each snapshot,
-# from light (early) to dark (late), with the actor's choice marked.
+# from light (early) to dark (late), with the actor's choice marked. Each curve is drawn
+# minus its mean over the actions (the legend gives that mean): the level of Q falls by
+# hundreds during training, while the differences between actions, which are what the
+# actor follows, are a few units.
 
 # %%
 STATES = {
@@ -126,16 +168,14 @@ STATES = {
 }
 EPISODES, EVERY = budget(60, 3), budget(10, 1)
 
-ready = is_done(q_curve, DDPGAgent(3, 1, 2.0, hidden_units=(4,)), np.zeros(3, np.float32)) and is_done(
-    record_snapshots, DDPGAgent(3, 1, 2.0, hidden_units=(4,)), np.zeros((1, 3), np.float32)
-)
+ready = ok_task1 and ok_task2
 if ready:
     env = gym.make("Pendulum-v1")
     agent = DDPGAgent.from_env(env, seed=0)
     callback, snapshots = record_snapshots(agent, np.array(list(STATES.values()), np.float32), every=EVERY)
     history = train(agent, env, num_episodes=EPISODES, seed=0, on_episode_end=callback)
 else:
-    print("Finish tasks 1 and 2 first: this cell and the next use them.")
+    print("Tasks 1 and 2 are not both [correct] yet: this cell and the plots below use them, so they wait.")
 
 # %%
 if ready:
@@ -143,16 +183,19 @@ if ready:
     colors = plt.cm.viridis(np.linspace(0.15, 0.95, len(snapshots)))
     for column, (ax, name) in enumerate(zip(axes, STATES)):
         for snapshot, color in zip(snapshots, colors):
-            ax.plot(snapshot["actions"], snapshot["q"][column], color=color, label=f"episode {snapshot['episode']}")
+            # Q minus its mean over the actions: the level falls by hundreds as training goes on,
+            # the dependence on the action is what matters to the actor.
+            curve = snapshot["q"][column] - snapshot["q"][column].mean()
+            ax.plot(snapshot["actions"], curve, color=color,
+                    label=f"episode {snapshot['episode']} (mean Q {snapshot['q'][column].mean():.0f})")
             chosen = snapshot["chosen"][column]
-            ax.plot(chosen, np.interp(chosen, snapshot["actions"], snapshot["q"][column]), "o", color=color,
-                    markeredgecolor="black")
-        ax.set_title(f"Q-value Function: {name}")
-        ax.set_xlabel("Action")
-        ax.set_ylabel("Q-value")
+            ax.plot(chosen, np.interp(chosen, snapshot["actions"], curve), "o", color=color, markeredgecolor="black")
+        ax.set_title(f"Q(s, a) - mean over a: {name}")
+        ax.set_xlabel("Action (torque)")
+        ax.set_ylabel("Q-value minus its mean over actions")
+        ax.legend(fontsize=7)
         ax.grid(alpha=0.3)
-    axes[-1].legend(fontsize=7, loc="lower right")
-    fig.suptitle("Q(s, a) during training (dots: the actor's action)")
+    fig.suptitle("Q(s, a) against the action during training, each curve shifted to mean 0 (dots: the actor's action)")
     fig.tight_layout()
     plt.show()
 

@@ -1,0 +1,239 @@
+"""The exercise checks reject wrong answers: each is a slip a learner makes, applied to the solution.
+
+A check that calls a wrong answer ``[correct]`` teaches the wrong thing, so each
+task's solution code is mutated here (a sign, an axis, a forgotten argument, a
+normalisation, noisy actions, a hard-coded constant ...) and its check must give
+another verdict. To stay fast, a mutation runs only the cells it needs (the imports,
+the task's code, its check) in this process, in the quick mode; once per exercise the
+whole notebook runs with a wrong answer, to show the cells after a failed check wait
+instead of crashing (and that the untouched tasks' checks still say ``[correct]``, which
+also shows that the solutions pass their own checks).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import os
+from dataclasses import dataclass
+from pathlib import Path
+
+import jupytext
+import nbclient
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+SOLUTIONS = ROOT / "solutions"
+
+# Which code cells each task needs, named by a string each cell holds (the import cell comes first).
+TASK_CELLS = {
+    ("01_hyperparameters", 1): ["def final_test_return(", "def check_final_test_return("],
+    ("01_hyperparameters", 2): ["def final_test_return(", "def run_sweep(", "def check_run_sweep("],
+    ("02_other_environments", 1): ["def describe(", "def check_describe("],
+    ("02_other_environments", 2): ["def mountain_car_settings(", "def check_mountain_car_settings("],
+    ("02_other_environments", 3): ["def train_for_steps(", "def check_train_for_steps("],
+    ("03_improvements", 1): ["class TinySumTree", "def check_sum_tree("],
+    ("03_improvements", 2): ["def importance_weights(", "def check_importance_weights("],
+    ("03_improvements", 3): ["def adapt_param_stddev(", "def check_adapt("],
+    ("04_visualise_learning", 1): ["def q_curve(", "def check_q_curve("],
+    ("04_visualise_learning", 2): ["def q_curve(", "def record_snapshots(", "def check_record_snapshots("],
+}
+
+
+@dataclass(frozen=True)
+class Mutation:
+    exercise: str
+    task: int
+    slip: str  # what the learner got wrong, as the test's id
+    old: str  # replaced once in the task's solution code
+    new: str
+    says: str  # a piece of the message the check must give, so the learner learns what to fix
+    verdict: str = "[not right yet]"
+
+
+MUTATIONS = [
+    # Exercise 1, task 1: final_test_return
+    Mutation("01_hyperparameters", 1, "hyperparameters-not-passed", "seed=seed, **hyperparameters)", "seed=seed)",
+             "pass the hyperparameters to the agent"),
+    Mutation("01_hyperparameters", 1, "trains-for-the-global-budget", "num_episodes=episodes,",
+             "num_episodes=EPISODES,", "num_episodes=episodes"),
+    Mutation("01_hyperparameters", 1, "unseeded-training", "num_episodes=episodes, seed=seed, update_every=50",
+             "num_episodes=episodes, update_every=50", "pass seed=seed to train"),
+    Mutation("01_hyperparameters", 1, "agent-not-seeded", "DDPGAgent.from_env(env, seed=seed, **hyperparameters)",
+             "DDPGAgent.from_env(env, **hyperparameters)", "built an agent with seed None"),
+    Mutation("01_hyperparameters", 1, "returns-the-list", "return float(np.mean(tests))", "return tests",
+             "return a float"),
+    # Exercise 1, task 2: run_sweep
+    Mutation("01_hyperparameters", 2, "no-cache", "if key not in done:", "if True:", "evaluate ran 8 times"),
+    Mutation("01_hyperparameters", 2, "default-not-recognised",
+             "setting = {} if value == DEFAULTS.get(name) else {name: value}", "setting = {name: value}",
+             "evaluate ran 8 times"),
+    Mutation("01_hyperparameters", 2, "record-only-new-runs",
+             "done[key] = evaluate(setting, seed)\n                records.append",
+             "done[key] = evaluate(setting, seed)\n                    records.append", "records should come as"),
+    Mutation("01_hyperparameters", 2, "seeds-outside-values",
+             "for value in options:\n            for seed in seeds:",
+             "for seed in seeds:\n            for value in options:", "records should come as"),
+    # Exercise 2, task 1: describe
+    Mutation("02_other_environments", 1, "bounds-as-arrays", '"low": [float(x) for x in env.action_space.low]',
+             '"low": env.action_space.low', "should be a list of floats"),
+    Mutation("02_other_environments", 1, "shape-tuple", '"state_dim": env.observation_space.shape[0]',
+             '"state_dim": env.observation_space.shape', "state_dim and action_dim are 8 and 2"),
+    Mutation("02_other_environments", 1, "pendulum-time-limit", '"time_limit": env.spec.max_episode_steps',
+             '"time_limit": 200', "cut off at 1600 steps"),
+    Mutation("02_other_environments", 1, "env-kwargs-dropped", "gym.make(env_id, **env_kwargs)\n    info",
+             "gym.make(env_id)\n    info", "Pass **env_kwargs on to gym.make"),
+    # Exercise 2, task 2: mountain_car_settings
+    Mutation("02_other_environments", 2, "more-gaussian-noise", '{"noise_type": "ou", "noise_stddev": 0.5}',
+             '{"noise_stddev": 0.5}', "needs 1.0 or more"),
+    Mutation("02_other_environments", 2, "ou-too-small", '{"noise_type": "ou", "noise_stddev": 0.5}',
+             '{"noise_type": "ou", "noise_stddev": 0.05}', "needs 1.0 or more"),
+    Mutation("02_other_environments", 2, "misspelt-argument", '{"noise_type": "ou", "noise_stddev": 0.5}',
+             '{"noise": "ou", "noise_stddev": 0.5}', "unexpected keyword argument", verdict="[error]"),
+    # Exercise 2, task 3: train_for_steps
+    Mutation("02_other_environments", 3, "default-200-episodes", "train(agent, env, 10**9, limit,",
+             "train(agent, env, max_steps=limit,", "stops after 200 episodes by default"),
+    Mutation("02_other_environments", 3, "max-steps-ignored", "limit = max_steps or env.spec.max_episode_steps",
+             "limit = env.spec.max_episode_steps", "pass max_steps on to train"),
+    Mutation("02_other_environments", 3, "episode-numbers-as-steps", 'counts.append(info["steps"])',
+             "counts.append(episode)", "collect info['steps']"),
+    Mutation("02_other_environments", 3, "seconds-not-measured", "seconds = time.perf_counter() - start",
+             "seconds = 0.0", "seconds above 0"),
+    # Exercise 3, task 1: TinySumTree
+    Mutation("03_improvements", 1, "root-not-updated", "while node >= 1:", "while node > 1:",
+             "the root included"),
+    Mutation("03_improvements", 1, "no-subtraction-going-right", "value -= self.nodes[left]\n", "",
+             "these differ"),
+    Mutation("03_improvements", 1, "ties-go-left", "if value < self.nodes[left]:", "if value <= self.nodes[left]:",
+             "these differ"),
+    Mutation("03_improvements", 1, "node-not-leaf-index", "return node - self.leaves", "return node",
+             "not the node number"),
+    # Exercise 3, task 2: importance_weights
+    Mutation("03_improvements", 2, "exponent-sign", "** (-beta)\n    return", "** beta\n    return",
+             "should be [1, 0.5, 0.25]"),
+    Mutation("03_improvements", 2, "not-normalised", "return weights / (buffer_size * min_probability) ** (-beta)",
+             "return weights", "should be [1, 0.5, 0.25]"),
+    Mutation("03_improvements", 2, "batch-max", "return weights / (buffer_size * min_probability) ** (-beta)",
+             "return weights / weights.max()", "not by the largest weight in this batch"),
+    Mutation("03_improvements", 2, "max-probability", "(buffer_size * min_probability) ** (-beta)",
+             "(buffer_size * np.max(probabilities)) ** (-beta)", "should be [1, 0.5, 0.25]"),
+    # Exercise 3, task 3: adapt_param_stddev
+    Mutation("03_improvements", 3, "inverted",
+             "param_stddev / adoption if distance > target else param_stddev * adoption",
+             "param_stddev * adoption if distance > target else param_stddev / adoption", "should shrink"),
+    Mutation("03_improvements", 3, "hard-coded-adoption", "param_stddev / adoption if",
+             "param_stddev / 1.01 if", "use the argument"),
+    Mutation("03_improvements", 3, "only-grows", "param_stddev / adoption if distance > target else", "",
+             "should shrink"),
+    # Exercise 4, task 1: q_curve
+    Mutation("04_visualise_learning", 1, "symmetric-bounds", "np.linspace(agent.action_low[0],",
+             "np.linspace(-agent.action_high[0],", "bounds [-0.5, 1.5]"),
+    Mutation("04_visualise_learning", 1, "noisy-actor", "chosen = agent.get_action(state, add_noise=False)",
+             "chosen = agent.get_action(state, add_noise=True)", "noise-free choice"),
+    Mutation("04_visualise_learning", 1, "critic-column-kept", "q_values = agent.critic(states, actions).numpy()[:, 0]",
+             "q_values = agent.critic(states, actions).numpy()", "take its column 0"),
+    Mutation("04_visualise_learning", 1, "zero-other-dims", "actions = np.tile(chosen, (num_points, 1))",
+             "actions = np.zeros((num_points, len(chosen)), np.float32)", "noise-free choice"),
+    # Exercise 4, task 2: record_snapshots
+    Mutation("04_visualise_learning", 2, "2-d-actions", '"actions": curves[0][0][:, 0],', '"actions": curves[0][0],',
+             "take its column 0"),
+    Mutation("04_visualise_learning", 2, "off-by-one-episode", "if episode % every:", "if (episode + 1) % every:",
+             "should be at episodes [0, 2, 4]"),
+    Mutation("04_visualise_learning", 2, "noisy-chosen", "agent.get_action(s, add_noise=False)[0] for s in states",
+             "agent.get_action(s, add_noise=True)[0] for s in states", "noise-free actions"),
+    Mutation("04_visualise_learning", 2, "one-state-only", '"q": np.stack([q for _, q in curves]),',
+             '"q": curves[0][1],', "one curve of 5 points per state"),
+]
+
+# The wrong answer each whole-notebook run carries (one per exercise).
+WHOLE_RUN = {
+    "01_hyperparameters": "hyperparameters-not-passed",
+    "02_other_environments": "default-200-episodes",
+    "03_improvements": "batch-max",
+    "04_visualise_learning": "2-d-actions",
+}
+
+
+def code_cells(exercise: str) -> list[str]:
+    notebook = jupytext.read(SOLUTIONS / f"{exercise}.py")
+    return [cell.source for cell in notebook.cells if cell.cell_type == "code"]
+
+
+def mutate(source: str, old: str, new: str) -> str:
+    assert source.count(old) == 1, f"the mutation's text {old!r} is not in the solution exactly once"
+    return source.replace(old, new)
+
+
+def task_sources(exercise: str, task: int) -> list[str]:
+    cells = code_cells(exercise)
+    imports = "\n".join(line for line in cells[0].splitlines() if not line.lstrip().startswith("%"))
+    wanted = []
+    for marker in TASK_CELLS[exercise, task]:
+        holding = [source for source in cells if marker in source]
+        assert len(holding) == 1, f"{exercise}: {len(holding)} cells hold {marker!r}"
+        wanted += holding
+    return [imports, *wanted]
+
+
+def run_task(sources: list[str]) -> str:
+    """Execute the cells in one namespace, as the kernel would, and return what they printed."""
+    namespace: dict = {"__name__": "__main__"}
+    printed = io.StringIO()
+    with contextlib.redirect_stdout(printed):
+        for source in sources:
+            exec(compile(source, "<cell>", "exec"), namespace)  # noqa: S102 - the course's own cells
+    return printed.getvalue()
+
+
+def verdict_line(printed: str, task: int) -> str:
+    lines = [line for line in printed.splitlines() if f"] Task {task}:" in line]
+    assert len(lines) == 1, f"expected one verdict for task {task}, got: {printed!r}"
+    return lines[0]
+
+
+@pytest.fixture(autouse=True)
+def quick_mode(monkeypatch):
+    monkeypatch.setenv("DDPG_QUICK", "1")
+
+
+@pytest.mark.parametrize("mutation", MUTATIONS, ids=lambda m: f"{m.exercise[:2]}-task{m.task}-{m.slip}")
+def test_a_wrong_answer_is_not_called_correct(mutation):
+    sources = task_sources(mutation.exercise, mutation.task)
+    changed = [i for i, source in enumerate(sources) if mutation.old in source and "def check_" not in source]
+    assert len(changed) == 1, f"{mutation.old!r} should be in exactly one solution cell of the task"
+    sources[changed[0]] = mutate(sources[changed[0]], mutation.old, mutation.new)
+    line = verdict_line(run_task(sources), mutation.task)
+    assert line.startswith(f"{mutation.verdict} Task {mutation.task}:"), line
+    assert mutation.says in line, f"the message should say {mutation.says!r}: {line}"
+
+
+def test_every_task_has_at_least_three_wrong_answers():
+    for exercise, task in TASK_CELLS:
+        slips = [m.slip for m in MUTATIONS if (m.exercise, m.task) == (exercise, task)]
+        assert len(slips) >= 3, f"{exercise} task {task}: {slips}"
+
+
+@pytest.mark.parametrize("exercise", sorted(WHOLE_RUN))
+def test_the_notebook_runs_to_the_end_with_a_wrong_answer(exercise, tmp_path):
+    mutation = next(m for m in MUTATIONS if m.exercise == exercise and m.slip == WHOLE_RUN[exercise])
+    notebook = jupytext.read(SOLUTIONS / f"{exercise}.py")
+    notebook.cells = [cell for cell in notebook.cells if "solution" not in cell.metadata.get("tags", [])]
+    holding = [cell for cell in notebook.cells if cell.cell_type == "code" and mutation.old in cell.source
+               and "def check_" not in cell.source]  # fmt: skip
+    assert len(holding) == 1
+    holding[0].source = mutate(holding[0].source, mutation.old, mutation.new)
+    client = nbclient.NotebookClient(notebook, timeout=300, kernel_name="python3",
+                                     resources={"metadata": {"path": str(tmp_path)}})  # fmt: skip
+    assert os.environ["DDPG_QUICK"] == "1"  # the kernel inherits the quick mode
+    client.execute()  # raises CellExecutionError if any cell fails
+    printed = "".join(output.get("text", "") for cell in notebook.cells if cell.cell_type == "code"
+                      for output in cell.outputs)  # fmt: skip
+    assert f"[not right yet] Task {mutation.task}:" in printed
+    others = {task for (name, task) in TASK_CELLS if name == exercise} - {mutation.task}
+    for task in others:  # the untouched tasks still pass: the notebook, not only this test, judges fairly
+        assert f"[correct] Task {task}:" in printed, printed
+    if exercise != "03_improvements":  # 03's comparison uses the package's versions and never waits
+        assert "wait" in printed, "the cells that use the wrong task should say they wait for it"
+    errors = [o for cell in notebook.cells if cell.cell_type == "code" for o in cell.outputs
+              if o.output_type == "error"]  # fmt: skip
+    assert not errors
