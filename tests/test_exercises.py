@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from ddpg_tf.exercise import check, is_done
+from ddpg_tf.exercise import agents_made, check, is_done
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "tools"))
@@ -58,3 +58,22 @@ def test_check_reports_each_outcome_in_one_line(capsys):
     assert lines[2] == "[not right yet] task 3: expected 3"
     assert lines[3].startswith("[error] task 4: ZeroDivisionError")
     assert is_done(lambda: None) and not is_done(unfinished)
+
+
+def test_agents_made_records_every_agent_built_in_the_block_and_then_lets_go():
+    import gymnasium as gym
+
+    import ddpg_tf
+    from ddpg_tf.agent import DDPGAgent
+
+    original = DDPGAgent.__init__
+    with agents_made() as made:
+        direct = DDPGAgent(3, 1, 2.0, hidden_units=(4,), seed=0, actor_lr=0.05)
+        built = ddpg_tf.DDPGAgent.from_env(gym.make("Pendulum-v1"), hidden_units=(4,), seed=1)
+    assert made == [direct, built] and made[0].hyperparameters["actor_lr"] == 0.05
+    assert DDPGAgent.__init__ is original
+    DDPGAgent(3, 1, 2.0, hidden_units=(4,))
+    assert len(made) == 2, "an agent built after the block is not recorded"
+    with pytest.raises(ValueError), agents_made():
+        DDPGAgent(0, 1, 2.0)
+    assert DDPGAgent.__init__ is original, "the class is restored when the block raises"
