@@ -307,7 +307,8 @@ for name in VARIANTS:
 # ## What the run shows
 #
 # This run: Pendulum-v1, the tutorial's settings, 50 episodes per run, seeds 0, 1 and 2, one
-# change per variant, on a 2-core CPU machine (the whole comparison took about 9 minutes).
+# change per variant, on a 2-core CPU machine (the whole notebook took 12 minutes, with
+# other work sharing the machine for part of it).
 # Three seeds and a short budget: read these as what happened here, not as a ranking of
 # the methods.
 #
