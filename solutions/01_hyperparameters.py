@@ -168,7 +168,7 @@ ok_task2 = check("Task 2: run_sweep", check_run_sweep)
 #
 # Three values per hyperparameter, spread by factors of about ten around the default (tau
 # and the noise by less, since they have natural ranges), on three seeds: 27 distinct runs
-# of 40 episodes. This takes about 8 minutes on a 2-core CPU. In the quick test mode it is
+# of 40 episodes. The whole notebook took 11 minutes on a 2-core CPU here. In the quick test mode it is
 # one episode on one seed, two values each.
 
 # %%
@@ -209,7 +209,8 @@ if records is not None:
 # ## What this sweep measured
 #
 # Pendulum-v1, 40 episodes per run (8,000 steps), three seeds, five noise-free test episodes
-# each; numbers from the run above (27 distinct runs, about 9 minutes on a 2-core CPU).
+# each; numbers from the run above (27 distinct runs; the notebook took 656 s, 11 minutes, on a
+# 2-core CPU that other work shared at times).
 #
 # * **The defaults sit in a good range.** No value beat them by more than a few points:
 #   the best, noise 0.5 (-125.4) and actor lr 0.0001 (-126.3), against -127.7 for the
@@ -254,7 +255,7 @@ if records is not None:
 # ```
 #
 # Each trial is independent, so a cluster with *n* free cores runs *n* of them at once; a
-# sweep of 27 runs that takes 8 minutes here becomes as long as the slowest trial. Tune
+# sweep of 27 runs that takes 11 minutes here becomes as long as the slowest trial. Tune
 # also offers what a grid cannot: random or Bayesian search over ranges, and schedulers
 # such as ASHA that stop poor trials early, which matters once a trial is an hour, not
 # fifteen seconds.
