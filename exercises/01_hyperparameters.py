@@ -154,7 +154,7 @@ ok_task2 = check("Task 2: run_sweep", check_run_sweep)
 #
 # Three values per hyperparameter, spread by factors of about ten around the default (tau
 # and the noise by less, since they have natural ranges), on three seeds: 27 distinct runs
-# of 40 episodes. This takes about 8 minutes on a 2-core CPU. In the quick test mode it is
+# of 40 episodes. The whole notebook took 11 minutes on a 2-core CPU here. In the quick test mode it is
 # one episode on one seed, two values each.
 
 # %%
@@ -207,7 +207,7 @@ if records is not None:
 # ```
 #
 # Each trial is independent, so a cluster with *n* free cores runs *n* of them at once; a
-# sweep of 27 runs that takes 8 minutes here becomes as long as the slowest trial. Tune
+# sweep of 27 runs that takes 11 minutes here becomes as long as the slowest trial. Tune
 # also offers what a grid cannot: random or Bayesian search over ranges, and schedulers
 # such as ASHA that stop poor trials early, which matters once a trial is an hour, not
 # fifteen seconds.
