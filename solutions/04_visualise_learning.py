@@ -247,8 +247,8 @@ if ready:
 # ## What the run shows
 #
 # This run: the tutorial's agent, seed 0, 60 episodes, a snapshot every 10 episodes; the
-# training took 66 s (the progress bar above) on a 2-core CPU machine, with quick tests
-# running beside it.
+# training took 50 s (the progress bar above) and the whole notebook 60 s, on a 2-core CPU
+# machine holding the course's CPU lock (no other training or notebook run beside it).
 #
 # * **The level of Q is learned first.** The snapshot at episode 0 is taken after about 140
 #   gradient steps on that episode's own transitions (updates start once 64 are stored), so
