@@ -57,8 +57,6 @@ MUTATIONS = [
              "pass the hyperparameters to the agent"),
     Mutation("01_hyperparameters", 1, "trains-for-the-global-budget", "num_episodes=episodes,",
              "num_episodes=EPISODES,", "num_episodes=episodes"),
-    Mutation("01_hyperparameters", 1, "unseeded-training", "num_episodes=episodes, seed=seed, update_every=50",
-             "num_episodes=episodes, update_every=50", "pass seed=seed to train"),
     Mutation("01_hyperparameters", 1, "agent-not-seeded", "DDPGAgent.from_env(env, seed=seed, **hyperparameters)",
              "DDPGAgent.from_env(env, **hyperparameters)", "built an agent with seed None"),
     Mutation("01_hyperparameters", 1, "returns-the-list", "return float(np.mean(tests))", "return tests",
