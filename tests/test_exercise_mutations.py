@@ -37,6 +37,8 @@ TASK_CELLS = {
     ("03_improvements", 3): ["def adapt_param_stddev(", "def check_adapt("],
     ("04_visualise_learning", 1): ["def q_curve(", "def check_q_curve("],
     ("04_visualise_learning", 2): ["def q_curve(", "def record_snapshots(", "def check_record_snapshots("],
+    ("05_td3_targets", 1): ["def clipped_double_q_target(", "def check_clipped_double_q_target("],
+    ("05_td3_targets", 2): ["def smoothed_target_actions(", "def check_smoothed_target_actions("],
 }
 
 
@@ -141,6 +143,25 @@ MUTATIONS = [
              "agent.get_action(s, add_noise=True)[0] for s in states", "noise-free actions"),
     Mutation("04_visualise_learning", 2, "one-state-only", '"q": np.stack([q for _, q in curves]),',
              '"q": curves[0][1],', "one curve of 5 points per state"),
+    # Exercise 5, task 1: clipped_double_q_target
+    Mutation("05_td3_targets", 1, "max-not-min", "np.minimum(q1, q2)", "np.maximum(q1, q2)", "larger of the two"),
+    Mutation("05_td3_targets", 1, "online-critics",
+             "agent.target_critic(next_states, next_actions).numpy()\n    q2 = agent.target_critic_2(",
+             "agent.critic(next_states, next_actions).numpy()\n    q2 = agent.critic_2(", "online critics"),
+    Mutation("05_td3_targets", 1, "no-terminal-mask", "(1.0 - np.asarray(dones)) * ", "", "multiply by (1 - dones)"),
+    Mutation("05_td3_targets", 1, "one-critic", "np.minimum(q1, q2)", "q1", "differ from the package's"),
+    # Exercise 5, task 2: smoothed_target_actions
+    Mutation("05_td3_targets", 2, "noise-unclipped",
+             "np.clip(np.asarray(standard_noise) * agent.config.target_policy_noise, -clip, clip)",
+             "np.asarray(standard_noise) * agent.config.target_policy_noise", "clip the noise"),
+    Mutation("05_td3_targets", 2, "action-unclipped",
+             "np.clip(agent.target_actor(next_states).numpy() + noise, agent.action_low, agent.action_high)",
+             "agent.target_actor(next_states).numpy() + noise", "leave the bounds"),
+    Mutation("05_td3_targets", 2, "online-actor", "agent.target_actor(next_states).numpy() + noise",
+             "agent.actor(next_states).numpy() + noise", "online actor"),
+    Mutation("05_td3_targets", 2, "not-scaled", ", -clip, clip) * half_range", ", -clip, clip)", "half-range"),
+    Mutation("05_td3_targets", 2, "no-noise", "+ noise, agent.action_low", "+ 0 * noise, agent.action_low",
+             "carry no noise"),
 ]
 
 # The wrong answer each whole-notebook run carries (one per exercise).
@@ -149,6 +170,7 @@ WHOLE_RUN = {
     "02_other_environments": "default-200-episodes",
     "03_improvements": "batch-max",
     "04_visualise_learning": "2-d-actions",
+    "05_td3_targets": "max-not-min",
 }
 
 
