@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 import tensorflow as tf
+from helpers import agent_with_transitions
 
 from ddpg_tf import DDPGAgent, ParameterNoise, PrioritizedReplayBuffer, SumTree
 
@@ -70,11 +71,7 @@ def test_importance_weights_and_beta_annealing():
 
 
 def per_agent(**kwargs) -> DDPGAgent:
-    agent = DDPGAgent(3, 1, 2.0, hidden_units=(16, 16), seed=0, **kwargs)
-    rng = np.random.default_rng(2)
-    for _ in range(100):
-        agent.buffer.add(rng.normal(size=3), rng.uniform(-2, 2, 1), rng.normal(), rng.normal(size=3), False)
-    return agent
+    return agent_with_transitions(100, hidden_units=(16, 16), data_seed=2, **kwargs)
 
 
 def test_weighted_update_with_unit_weights_equals_the_uniform_update():

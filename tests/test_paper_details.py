@@ -3,16 +3,13 @@
 import keras
 import numpy as np
 import tensorflow as tf
+from helpers import agent_with_transitions
 
 from ddpg_tf import DDPGAgent
 
 
 def filled(**options):
-    agent = DDPGAgent(3, 1, 2.0, hidden_units=(16, 8), seed=0, **options)
-    rng = np.random.default_rng(0)
-    for _ in range(64):
-        agent.buffer.add(rng.normal(size=3), rng.uniform(-2, 2, 1), rng.normal(), rng.normal(size=3), False)
-    return agent
+    return agent_with_transitions(64, **options)
 
 
 def test_the_papers_final_layer_initialisation_keeps_first_outputs_near_zero():

@@ -4,6 +4,7 @@ import gymnasium as gym
 import numpy as np
 import pytest
 import tensorflow as tf
+from helpers import agent_with_transitions
 
 from ddpg_tf import DDPGAgent, train
 from ddpg_tf.cli import main
@@ -13,11 +14,7 @@ SMALL = {"hidden_units": (16, 8), "seed": 0}
 
 
 def filled_agent(**options):
-    agent = DDPGAgent(3, 1, 2.0, **{**SMALL, **options})
-    rng = np.random.default_rng(0)
-    for _ in range(64):
-        agent.buffer.add(rng.normal(size=3), rng.uniform(-2, 2, 1), rng.normal(), rng.normal(size=3), False)
-    return agent
+    return agent_with_transitions(64, **options)
 
 
 def shift_output_bias(critic, amount):
