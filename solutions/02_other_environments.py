@@ -238,7 +238,7 @@ ok_task3 = check("Task 3: train_for_steps", check_train_for_steps)
 #
 # Both keep the tutorial's networks (400, 300 units), which are the sizes rl-baselines3-zoo
 # uses for DDPG on all three; the budget is the real difference. The budgets here (50k, 60k
-# and 60k steps) are what a notebook can run in about 12 minutes on 2 CPU cores; the zoo's
+# and 60k steps) are what a notebook can run in about 12-14 minutes on 2 CPU cores; the zoo's
 # published DDPG runs took 300k, 300k and 1M steps. `benchmarks/environments.py` runs the
 # changed settings on 3 seeds with larger budgets (the README's table).
 
@@ -291,7 +291,8 @@ if results:
 # %% [markdown] tags=["solution"]
 # ## What the runs show
 #
-# Seed 0, one run per arm, the numbers printed above (the six runs took 12 minutes here).
+# Seed 0, one run per arm, the numbers printed above (the six runs took 813 s, 13.5 minutes,
+# in this run, with other work on the machine beside it; 12 minutes in an earlier one).
 # One seed each: read them as what happened on this seed.
 #
 # * **MountainCar: exploration decides it, then budget.** With the tutorial's noise the
