@@ -89,7 +89,7 @@ MUTATIONS = [
     Mutation("02_other_environments", 2, "ou-too-small", '{"noise_type": "ou", "noise_stddev": 0.5}',
              '{"noise_type": "ou", "noise_stddev": 0.05}', "needs 1.0 or more"),
     Mutation("02_other_environments", 2, "misspelt-argument", '{"noise_type": "ou", "noise_stddev": 0.5}',
-             '{"noise": "ou", "noise_stddev": 0.5}', "unexpected keyword argument", verdict="[error]"),
+             '{"noise": "ou", "noise_stddev": 0.5}', "unknown hyperparameter(s) ['noise']", verdict="[error]"),
     # Exercise 2, task 3: train_for_steps
     Mutation("02_other_environments", 3, "default-200-episodes", "train(agent, env, 10**9, limit,",
              "train(agent, env, max_steps=limit,", "stops after 200 episodes by default"),
