@@ -228,7 +228,7 @@ def check_adapt():
     for _ in range(400):
         sigma = adapt_param_stddev(sigma, agent.perturbation_distance(64), 0.3)
         agent.noise.param_stddev = sigma
-        agent._perturb_actor()  # a fresh perturbation at the new scale, as at each episode's end
+        agent.noise.perturb_actor()  # a fresh perturbation at the new scale, as at each episode's end
     distance = np.mean([agent.perturbation_distance(64) for _ in range(5)])
     assert 0.15 < distance < 0.6, (
         f"after 400 adaptations toward the target 0.3 the distance should be near 0.3 (0.15 to 0.6), "
