@@ -307,8 +307,8 @@ for name in VARIANTS:
 # ## What the run shows
 #
 # This run: Pendulum-v1, the tutorial's settings, 50 episodes per run, seeds 0, 1 and 2, one
-# change per variant, on a 2-core CPU machine (the whole notebook took 12 minutes, with
-# other work sharing the machine for part of it).
+# change per variant, on a 2-core CPU machine (the whole notebook took 617 s, about 10
+# minutes, beside a test run; 735 s in an earlier run: the same numbers both times).
 # Three seeds and a short budget: read these as what happened here, not as a ranking of
 # the methods.
 #
