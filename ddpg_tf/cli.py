@@ -33,10 +33,11 @@ def _count(minimum: int) -> Callable[[str], int]:
 def _add_hyperparameter_flags(parser: argparse.ArgumentParser) -> None:
     """One flag per ``Hyperparameters`` field (the seed is the command's own --seed), with its meaning and default."""
     group = parser.add_argument_group("agent hyperparameters (DDPGAgent keyword arguments)")
+    defaults = Hyperparameters.defaults()
     for field in dataclasses.fields(Hyperparameters):
         if field.name == "seed":
             continue
-        default = Hyperparameters.defaults()[field.name]
+        default = defaults[field.name]
         flag = "--" + field.name.replace("_", "-")
         text = f"{describe(field.name)} (default: {_shown(default)})"
         if isinstance(default, bool):

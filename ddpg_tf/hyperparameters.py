@@ -137,16 +137,19 @@ class Hyperparameters:
         return dataclasses.replace(self, **changes)
 
 
+def _field_named(name: str) -> dataclasses.Field:
+    return next(field for field in dataclasses.fields(Hyperparameters) if field.name == name)
+
+
 def describe(name: str) -> str:
     """The one-line meaning of a hyperparameter, as ``--help`` prints it."""
-    return next(field for field in dataclasses.fields(Hyperparameters) if field.name == name).metadata["help"]
+    return _field_named(name).metadata["help"]
 
 
 def field_type(name: str) -> type:
     """The type a command-line value of this hyperparameter is read as."""
-    field = next(field for field in dataclasses.fields(Hyperparameters) if field.name == name)
-    return field.metadata.get("type") or type(Hyperparameters.defaults()[name])
+    return _field_named(name).metadata.get("type") or type(Hyperparameters.defaults()[name])
 
 
 def field_choices(name: str) -> Sequence[str] | None:
-    return next(field for field in dataclasses.fields(Hyperparameters) if field.name == name).metadata.get("choices")
+    return _field_named(name).metadata.get("choices")
