@@ -36,6 +36,11 @@ from ddpg_tf.evaluation import train_and_test  # noqa: E402
 # networks (400, 300) and learning rates.
 UPDATE_EVERY = 50
 BATCH_SIZE = 64
+# What each run measures besides its final test: 5 noise-free evaluation episodes every
+# 20 training episodes (what the policy scores while it learns; the curves in the plot),
+# and the critic's bias from 5 fixed start states every 10 (ddpg_tf.bias; notebook 11).
+# Neither changes the training run; their time is reported apart from the training time.
+MEASURE = {"eval_every": 20, "eval_episodes": 5, "probe_every": 10}
 
 SETTINGS: dict[str, dict[str, Any]] = {
     "Pendulum-v1": {
@@ -87,11 +92,14 @@ def run(env_id: str, seed: int, test_episodes: int, algorithm: str = "DDPG") -> 
     hyperparameters = {**setting["agent"], **ALGORITHMS[algorithm]}
     outcome = train_and_test(env_id, seed, hyperparameters=hyperparameters, env_kwargs=setting["env_kwargs"],
                              max_total_steps=setting["steps"], warmup_steps=setting["warmup_steps"],
-                             test_episodes=test_episodes, update_every=UPDATE_EVERY, batch_size=BATCH_SIZE)  # fmt: skip
+                             test_episodes=test_episodes, update_every=UPDATE_EVERY, batch_size=BATCH_SIZE,
+                             **MEASURE)  # fmt: skip
     return {"env": env_id, "algorithm": algorithm, "seed": seed, "train_seconds": outcome["train_seconds"],
             "episodes": len(outcome["train_rewards"]), "steps": outcome["curve_steps"][-1],
             "curve_steps": outcome["curve_steps"], "train_rewards": outcome["train_rewards"],
-            "test_rewards": outcome["test_rewards"], "test_mean": outcome["final_return"]}  # fmt: skip
+            "test_rewards": outcome["test_rewards"], "test_mean": outcome["final_return"],
+            "evaluations": outcome["evaluations"], "probes": outcome["probes"],
+            "measure_seconds": outcome["measure_seconds"]}  # fmt: skip
 
 
 def table(runs: list[dict[str, Any]]) -> str:
@@ -129,22 +137,27 @@ def plot(runs: list[dict[str, Any]], path: Path) -> None:
         axes.set_visible(False)
     for axes, env_id in zip(grid, env_ids):
         for r in (r for r in runs if r["env"] == env_id):
-            window = min(10, len(r["train_rewards"]))
-            smoothed = moving_average(r["train_rewards"], window)
             algorithm = algorithm_of(r)
-            axes.plot(np.array(r["curve_steps"]) / 1000, smoothed, "-" if algorithm == "DDPG" else "--",
-                      label=f"{algorithm} seed {r['seed']}")  # fmt: skip
+            style = "-" if algorithm == "DDPG" else "--"
+            if r.get("evaluations"):  # what the noise-free policy scored
+                steps = np.array([e["steps"] for e in r["evaluations"]]) / 1000
+                axes.plot(steps, [e["mean"] for e in r["evaluations"]], style, marker="o", markersize=2,
+                          label=f"{algorithm} seed {r['seed']}, evaluation")  # fmt: skip
+            else:  # runs from before evaluations were recorded: the noisy training episodes
+                smoothed = moving_average(r["train_rewards"], min(10, len(r["train_rewards"])))
+                axes.plot(np.array(r["curve_steps"]) / 1000, smoothed, style,
+                          label=f"{algorithm} seed {r['seed']}, training (avg of 10)")  # fmt: skip
         zoo = SETTINGS[env_id]["zoo"]
         if zoo is not None:
             axes.axhline(zoo["mean"], color="grey", linestyle="--", label=f"rl-zoo DDPG at {zoo['steps'] // 1000}k")
         axes.set_title(env_id, fontsize=10)
         axes.set_xlabel("Environment steps (thousands)")
-        axes.set_ylabel("Episode return (avg of 10)")
+        axes.set_ylabel("Episode return")
         axes.grid(alpha=0.3)
         axes.legend(fontsize=7)
     shown = sorted({algorithm_of(r) for r in runs})
-    figure.suptitle(f"{' and '.join(shown)} training curves (ddpg_tf, settings in benchmarks/environments.py)",
-                    fontsize=11)  # fmt: skip
+    figure.suptitle(f"{' and '.join(shown)} learning curves (ddpg_tf, settings in benchmarks/environments.py; "
+                    "evaluation: mean of 5 noise-free episodes)", fontsize=11)  # fmt: skip
     figure.tight_layout()
     figure.savefig(path, dpi=90)
 
@@ -157,13 +170,20 @@ def main() -> None:
     parser.add_argument("--test-episodes", type=int, default=10)
     parser.add_argument("--json", type=Path, default=Path("benchmarks/results/environments.json"))
     parser.add_argument("--table", action="store_true", help="only redraw the table and plot from --json")
+    parser.add_argument("--redo", action="store_true",
+                        help="run the chosen runs again even if finished (the old test means are printed)")
     args = parser.parse_args()
     results = json.loads(args.json.read_text()) if args.json.exists() else {"runs": []}
     results["machine"] = f"{platform.machine()}, {os.cpu_count()} cores"
     results["settings"] = {"update_every": UPDATE_EVERY, "batch_size": BATCH_SIZE, "per_env": SETTINGS}
     results["settings"]["algorithms"] = ALGORITHMS
-    done = {(r["env"], algorithm_of(r), r["seed"]) for r in results["runs"]}
+    results["settings"]["measure"] = MEASURE
     todo = [] if args.table else [(e, a, s) for e in args.envs for a in args.algorithms for s in args.seeds]
+    if args.redo:
+        for old in [r for r in results["runs"] if (r["env"], algorithm_of(r), r["seed"]) in todo]:
+            print(f"redoing {old['env']}, {algorithm_of(old)}, seed {old['seed']}: it tested {old['test_mean']:.1f}")
+            results["runs"].remove(old)
+    done = {(r["env"], algorithm_of(r), r["seed"]) for r in results["runs"]}
     for env_id, algorithm, seed in todo:
         if (env_id, algorithm, seed) in done:
             continue

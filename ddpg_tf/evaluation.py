@@ -7,12 +7,30 @@ results across environments), so that they all measure the same thing the same w
 from __future__ import annotations
 
 import time
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
 
+from ddpg_tf.training import Callback
+
 TEST_SEED_OFFSET = 10_000  # test episodes start from environment seeds 10_000 + seed onwards
+EVAL_SEED_OFFSET = 50_000  # evaluations during training, as in train(eval_every=...)
+
+
+class Timed(Callback):
+    """Another callback, with the seconds it takes kept apart, so that a run's training time excludes it."""
+
+    def __init__(self, callback: Callback) -> None:
+        self.callback, self.seconds = callback, 0.0
+
+    def on_episode_end(self, episode: int, reward: float, info: dict[str, Any]) -> None:
+        start = time.perf_counter()
+        self.callback.on_episode_end(episode, reward, info)
+        self.seconds += time.perf_counter() - start
+
+    def on_train_end(self, interrupted: bool) -> None:
+        self.callback.on_train_end(interrupted)
 
 
 def train_and_test(
@@ -27,6 +45,11 @@ def train_and_test(
     test_episodes: int = 5,
     update_every: int = 50,
     batch_size: int = 64,
+    eval_every: int | None = None,
+    eval_episodes: int = 5,
+    probe_every: int | None = None,
+    probe_seeds: Sequence[int] = range(60_000, 60_005),
+    probe_horizon: int = 1000,
 ) -> dict[str, Any]:
     """Train ``DDPGAgent.from_env(env, seed=seed, **hyperparameters)``, then test it.
 
@@ -39,13 +62,21 @@ def train_and_test(
     :param test_episodes: noise-free episodes from environment seeds ``10_000 + seed`` onwards.
     :param update_every: gradient steps per compiled call, one per environment step on average.
     :param batch_size: transitions per gradient step.
+    :param eval_every: every this many training episodes, ``eval_episodes`` noise-free
+        episodes from seeds ``50_000 + seed`` onwards (``training.Evaluation``); ``None``: none.
+    :param probe_every: every this many training episodes, the critic's bias from the
+        start states of ``probe_seeds`` (``bias.BiasProbe``, rollouts of ``probe_horizon``
+        steps); ``None``: none.
     :return: ``final_return`` (mean test return), ``test_rewards``, ``train_rewards``,
-        ``curve_steps`` (environment steps after each training episode), ``train_seconds``.
+        ``curve_steps`` (environment steps after each training episode), ``train_seconds``
+        (the run without its evaluations and probes), ``evaluations`` and ``probes`` (their
+        records, empty when off) and ``measure_seconds`` (the time they took).
     """
     import gymnasium as gym
 
     from ddpg_tf.agent import DDPGAgent
-    from ddpg_tf.training import test_agent, train
+    from ddpg_tf.bias import BiasProbe
+    from ddpg_tf.training import Evaluation, test_agent, train
 
     if episodes is None and max_total_steps is None:
         raise ValueError("give a budget: episodes, max_total_steps or both")
@@ -56,15 +87,30 @@ def train_and_test(
     def remember_steps(episode: int, reward: float, info: dict[str, Any]) -> None:
         curve_steps.append(int(info["steps"]))
 
+    # Both measurements run on environments of their own and draw on none of the run's
+    # random streams, so the training run is the same with or without them.
+    evaluation = probe = None
+    measurements: list[Timed] = []
+    if eval_every is not None:
+        evaluation = Evaluation(agent, gym.make(env_id, **dict(env_kwargs or {})), eval_every, eval_episodes,
+                                EVAL_SEED_OFFSET + seed)  # fmt: skip
+        measurements.append(Timed(evaluation))
+    if probe_every is not None:
+        probe = BiasProbe(agent, env_id, probe_every, probe_seeds, probe_horizon, dict(env_kwargs or {}))
+        measurements.append(Timed(probe))
     start = time.perf_counter()
     history = train(agent, env, 10**9 if episodes is None else episodes, batch_size=batch_size, seed=seed,
                     update_every=update_every, warmup_steps=warmup_steps, max_total_steps=max_total_steps,
-                    on_episode_end=remember_steps, verbose=False)  # fmt: skip
-    seconds = time.perf_counter() - start
+                    on_episode_end=remember_steps, callbacks=measurements, verbose=False)  # fmt: skip
+    measure_seconds = sum(m.seconds for m in measurements)
+    seconds = time.perf_counter() - start - measure_seconds
     tests = test_agent(agent, env, test_episodes, seed=TEST_SEED_OFFSET + seed, verbose=False)
     env.close()
+    if evaluation is not None:
+        evaluation.env.close()
     final = float(np.mean(tests))
     if not np.isfinite(final):
         raise ValueError(f"the test return is {final} for {dict(hyperparameters or {})}, seed {seed}")
-    return {"final_return": final, "test_rewards": tests, "train_rewards": history, "curve_steps": curve_steps,
-            "train_seconds": seconds}  # fmt: skip
+    return {"final_return": final, "test_rewards": tests, "train_rewards": list(history), "curve_steps": curve_steps,
+            "train_seconds": seconds, "evaluations": evaluation.records if evaluation is not None else [],
+            "probes": probe.records if probe is not None else [], "measure_seconds": measure_seconds}  # fmt: skip

@@ -30,6 +30,9 @@ def test_table_reports_mean_and_spread_over_seeds_beside_the_zoo_figure(tmp_path
     assert td3_row.endswith("207 ± 68 (300k steps) |")
     environments.plot(runs, tmp_path / "curves.png")
     assert (tmp_path / "curves.png").stat().st_size > 10_000
+    evaluated = {**td3, "evaluations": [{"steps": 1000, "mean": -50.0}, {"steps": 2000, "mean": 150.0}]}
+    environments.plot([*runs, evaluated], tmp_path / "with_evaluations.png")
+    assert (tmp_path / "with_evaluations.png").stat().st_size > 10_000
 
 
 @pytest.mark.parametrize("env_id", list(environments.SETTINGS))

@@ -67,3 +67,18 @@ def test_evaluations_survive_a_resumed_run(tmp_path):
 def test_bad_evaluation_settings_are_refused():
     with pytest.raises(ValueError, match="eval_every"):
         run(eval_every=0)
+
+
+def test_train_and_test_measures_evaluations_and_bias_without_changing_the_run():
+    from ddpg_tf.evaluation import train_and_test
+
+    settings = dict(hyperparameters={"hidden_units": (32, 32)}, episodes=4, test_episodes=2, batch_size=32)
+    plain = train_and_test("Pendulum-v1", 3, **settings)
+    measured = train_and_test("Pendulum-v1", 3, eval_every=2, eval_episodes=2, probe_every=3,
+                              probe_seeds=[7, 8], probe_horizon=30, **settings)  # fmt: skip
+    assert measured["train_rewards"] == plain["train_rewards"]
+    assert measured["test_rewards"] == plain["test_rewards"]
+    assert plain["evaluations"] == [] and plain["probes"] == [] and plain["measure_seconds"] == 0
+    assert [(e["episode"], e["steps"], len(e["returns"])) for e in measured["evaluations"]] == [(1, 400, 2), (3, 800, 2)]
+    assert [(p["episode"], len(p["estimates"])) for p in measured["probes"]] == [(2, 2)]
+    assert measured["measure_seconds"] > 0
