@@ -2,10 +2,14 @@
 
 from __future__ import annotations
 
+import json
 import os
 import time
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, TypeVar
+from typing import TYPE_CHECKING, Any, TypeVar
+
+import numpy as np
 
 if TYPE_CHECKING:
     from ddpg_tf.agent import DDPGAgent
@@ -51,3 +55,39 @@ def load_or_train_pendulum_agent(path: Path | None = None) -> DDPGAgent:
     print(f"trained in {time.perf_counter() - start:.0f} s")
     agent.save(path)
     return agent
+
+
+def on_step_grid(records: Sequence[Mapping[str, Any]], field: str, grid: np.ndarray) -> np.ndarray:
+    """One run's records (each with ``steps``) interpolated onto ``grid``; NaN beyond the run.
+
+    Episodes of different lengths put each seed's evaluations at different step
+    counts; on a common grid the seeds can be averaged.
+    """
+    steps = [record["steps"] for record in records]
+    return np.interp(grid, steps, [record[field] for record in records], left=np.nan, right=np.nan)
+
+
+def load_or_run(path: Path, settings: Mapping[str, Any], keys: Sequence[str], run_one: Callable[[str], dict],
+                report: Callable[[str, dict], None]) -> dict[str, dict]:  # fmt: skip
+    """``{key: run_one(key)}`` for every key, saved in ``path``; reused in full mode when ``settings`` match.
+
+    A notebook's long comparison then runs once: reopening the notebook, or re-running
+    it after a text edit, reads the saved runs (and says so) instead of training again.
+    """
+    if path.is_file() and not is_quick():
+        saved = json.loads(path.read_text())
+        if saved["settings"] == json.loads(json.dumps(settings)) and set(saved["runs"]) == set(keys):
+            print(f"reusing {path}: same settings, trained in {saved['total_seconds']:.0f} s")
+            for key in keys:
+                report(key, saved["runs"][key])
+            return saved["runs"]
+    runs: dict[str, dict] = {}
+    start = time.perf_counter()
+    for key in keys:
+        runs[key] = run_one(key)
+        report(key, runs[key])
+    total = time.perf_counter() - start
+    print(f"all {len(keys)} runs: {total:.0f} s")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps({"settings": settings, "runs": runs, "total_seconds": total}))
+    return runs

@@ -336,10 +336,9 @@ class EpisodeLogger(Callback):
 
     def mean_q(self) -> float | None:
         """Q(s, actor(s)) averaged over replayed states: what the critic thinks the policy earns."""
-        if self.agent.buffer.size() < self.batch_size:
-            return None
-        states = self.agent.buffer.uniform_sample(self.batch_size, rng=self.rng)[0]
-        return float(self.tf.reduce_mean(self.agent.critic(states, self.agent.actor(states))))
+        from ddpg_tf.diagnostics import mean_replayed_q  # it needs Callback from this module
+
+        return mean_replayed_q(self.agent, self.batch_size, self.rng)
 
     def on_episode_end(self, episode: int, episode_reward: float, info: dict[str, Any]) -> None:
         values = {

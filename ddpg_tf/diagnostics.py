@@ -1,0 +1,47 @@
+"""What the learner itself reports during training: its losses and the value its critic believes in.
+
+The returns say whether the policy got better; these say why or why not. A healthy
+run's critic loss rises while the returns change fast and settles when they settle,
+and its mean Q follows the returns the policy earns; a diverging critic shows a mean
+Q that runs away from anything the rewards allow (notebook 05 shows both).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from ddpg_tf.agent import DDPGAgent
+from ddpg_tf.training import Callback
+
+
+def mean_replayed_q(agent: DDPGAgent, batch_size: int, rng: np.random.Generator) -> float | None:
+    """``Q(s, actor(s))`` averaged over replayed states: what the critic thinks the policy earns.
+
+    ``rng`` is the caller's own generator, so that measuring never changes the agent's
+    replay sampling. ``None`` until the buffer holds ``batch_size`` transitions.
+    """
+    if agent.buffer.size() < batch_size:
+        return None
+    states = agent.buffer.uniform_sample(batch_size, rng=rng)[0]
+    return float(np.mean(agent.critic(states, agent.actor(states))))
+
+
+class LearningDiagnostics(Callback):
+    """After every episode: the last update's critic and actor losses, and the mean Q on replayed states.
+
+    ``records`` holds one dict per episode (``episode``, ``steps``, ``critic_loss``,
+    ``actor_loss``, ``mean_q``; the losses and Q are ``None`` before the first update).
+    The actor's loss is ``-mean Q(s, actor(s))`` on its batch, so it mirrors ``mean_q``.
+    """
+
+    def __init__(self, agent: DDPGAgent, batch_size: int = 256, seed: int = 0) -> None:
+        self.agent, self.batch_size = agent, batch_size
+        self.rng = np.random.default_rng(seed)
+        self.records: list[dict[str, Any]] = []
+
+    def on_episode_end(self, episode: int, reward: float, info: dict[str, Any]) -> None:
+        self.records.append({"episode": episode, "steps": info["steps"], "critic_loss": info["critic_loss"],
+                             "actor_loss": info["actor_loss"],
+                             "mean_q": mean_replayed_q(self.agent, self.batch_size, self.rng)})  # fmt: skip
