@@ -43,13 +43,16 @@ import json
 import time
 
 import gymnasium as gym
+import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Image, display
 
 from ddpg_tf import DDPGAgent, plot_rewards, train
 from ddpg_tf.course import budget, is_quick, run_dir
+from ddpg_tf.diagnostics import LearningDiagnostics
 
 NUM_EPISODES = budget(200, 3)  # the tutorial's 200; 3 when the tests run in quick mode
+EVAL_EVERY = budget(10, 1)  # noise-free evaluation episodes every 10 training episodes
 OUT = run_dir()
 OUT.mkdir(parents=True, exist_ok=True)
 print("quick mode:", is_quick(), "| episodes:", NUM_EPISODES, "| artifacts go to", OUT)
@@ -82,10 +85,26 @@ print("critic parameters:", agent.critic.count_params())
 # episodes (at episode 0 that is a single episode). In Jupyter and on a terminal a
 # progress bar under those lines shows the episodes done, the same 10-episode average and
 # the steps so far (the tests' quick mode leaves it out). We time the whole run.
+#
+# Two things are measured beside the tutorial's loop, neither of which changes the run
+# (they use their own environment and random generator; `tests/` checks that the returns
+# stay the same to the last digit):
+#
+# - an **evaluation** every 10 episodes (`eval_every=10, eval_episodes=5`): 5 episodes
+#   *without* exploration noise on a separate Pendulum, from the same 5 start states each
+#   time. The training returns are those of noisy episodes; the evaluation says what the
+#   policy itself scores, as Spinning Up's test return and Stable-Baselines3's
+#   `EvalCallback` do.
+# - **learning diagnostics** after every episode (`LearningDiagnostics`): the last
+#   update's critic loss (the mean squared error against the Bellman targets) and actor
+#   loss (`-mean Q(s, actor(s))` on its batch), and the critic's mean `Q(s, actor(s))` on
+#   256 replayed states.
 
 # %%
+diagnostics = LearningDiagnostics(agent)
 start = time.perf_counter()
-rewards = train(agent, env, num_episodes=NUM_EPISODES, max_steps=200, batch_size=64, seed=0)
+rewards = train(agent, env, num_episodes=NUM_EPISODES, max_steps=200, batch_size=64, seed=0,
+                eval_every=EVAL_EVERY, eval_episodes=5, callbacks=[diagnostics])
 train_seconds = time.perf_counter() - start
 steps = agent.buffer.size()  # every environment step was stored (fewer than the capacity)
 print(f"\n{len(rewards)} episodes, {steps} environment steps and about as many gradient steps "
@@ -162,6 +181,83 @@ if len(rewards) >= 50:
           f"{(late < -400).sum()} of {len(late)} below -400")
 first_good = next((i for i in range(len(rewards)) if last10(rewards, i) > -300 and i >= 9), None)
 print("first episode where the 10-episode average is above -300:", first_good)
+
+# %% [markdown]
+# ## What the learner reports: losses and mean Q
+#
+# Returns say whether the policy improved; the learner's own numbers say how. Three of
+# them, per episode of the run above:
+#
+# - the **critic loss**, the squared error between `Q(s, a)` and the Bellman target
+#   `r + gamma * Q'(s', mu'(s'))` on a batch. It is not expected to go to zero: the
+#   targets move as the critic and the policy change;
+# - the **actor loss**, `-mean Q(s, actor(s))`: minus what the critic thinks the policy
+#   earns on the actor's batch. It goes *up* as the critic learns how costly Pendulum is
+#   and down as the policy improves, so its level says little on its own;
+# - the **mean Q** on 256 replayed states. On Pendulum every reward lies between about
+#   -16.3 and 0, so a discounted value (`gamma = 0.99`) must lie between about -1630 and 0;
+#   a good policy's values from typical states are around -100 or above (notebook 10
+#   measures them against the real returns).
+
+# %%
+def plot_diagnostics(runs, title):
+    """Critic loss, actor loss and mean Q per episode for one or more runs' diagnostics records."""
+    figure, axes = plt.subplots(1, 3, figsize=(14, 3.6))
+    for label, records in runs.items():
+        for ax, key in zip(axes, ("critic_loss", "actor_loss", "mean_q")):
+            known = [r for r in records if r[key] is not None]  # None before the first update
+            ax.plot([r["episode"] for r in known], [r[key] for r in known], label=label)
+    axes[0].set_yscale("log")
+    axes[2].axhspan(-1630, 0, color="0.92", label="possible values", zorder=0)
+    for ax, name in zip(axes, ("critic loss (log scale)", "actor loss = -mean Q on its batch",
+                               "mean Q(s, actor(s)), replayed states")):
+        ax.set_title(name, fontsize=10)
+        ax.set_xlabel("episode")
+        ax.grid(alpha=0.3)
+    axes[2].legend(fontsize=8)
+    figure.suptitle(title, fontsize=11)
+    figure.tight_layout()
+    plt.show()
+
+
+plot_diagnostics({"tutorial's defaults (tau = 0.005)": diagnostics.records},
+                 "Pendulum-v1, seed 0: what the learner reports after each episode")
+
+# %% [markdown]
+# (Written from the full run.)
+
+# %% [markdown]
+# ### A run that does not learn
+#
+# Notebook 07 removes the target networks (`tau=1`: the "target" is the online network
+# itself, so every update moves its own target) and finds that no seed learns in 60
+# episodes. Here is the same run for seed 0, with the same diagnostics, beside the first
+# 60 episodes of the healthy run above.
+
+# %%
+broken_env = gym.make("Pendulum-v1")
+broken = DDPGAgent.from_env(broken_env, seed=0, tau=1.0)
+broken_diagnostics = LearningDiagnostics(broken)
+start = time.perf_counter()
+broken_rewards = train(broken, broken_env, num_episodes=budget(60, 2), max_steps=200, batch_size=64, seed=0,
+                       verbose=False, callbacks=[broken_diagnostics])
+print(f"tau = 1: last 10 episodes average {np.mean(broken_rewards[-10:]):.0f} "
+      f"(tau = 0.005 over episodes 50-59: {np.mean(rewards[50:60]) if len(rewards) >= 60 else float('nan'):.0f}), "
+      f"trained in {time.perf_counter() - start:.0f} s")
+plot_diagnostics({"tau = 0.005 (healthy)": diagnostics.records[:len(broken_diagnostics.records)],
+                  "tau = 1 (no target networks)": broken_diagnostics.records},
+                 "Pendulum-v1, seed 0: a run that learns and one that does not")
+
+# %%
+for label, records in (("tau = 0.005", diagnostics.records[:len(broken_diagnostics.records)]),
+                       ("tau = 1", broken_diagnostics.records)):
+    losses = np.array([r["critic_loss"] for r in records if r["critic_loss"] is not None])
+    q = np.array([r["mean_q"] for r in records if r["mean_q"] is not None])
+    print(f"{label:12s}: critic loss median {np.median(losses):8.2f}, max {losses.max():9.2f} | "
+          f"mean Q first {q[0]:7.1f}, last {q[-1]:7.1f}, lowest {q.min():7.1f}, highest {q.max():7.1f}")
+
+# %% [markdown]
+# (Written from the full run.)
 
 # %% [markdown]
 # ## Saving the agent and the history

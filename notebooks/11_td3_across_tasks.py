@@ -1,0 +1,242 @@
+# ---
+# jupyter:
+#   jupytext:
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#       format_version: '1.3'
+#       jupytext_version: 1.19.6
+#   kernelspec:
+#     display_name: Python 3 (ipykernel)
+#     language: python
+#     name: python3
+# ---
+
+# %% [markdown]
+# # 11 · DDPG against TD3 on harder tasks
+#
+# Notebook 10 measured the critic's bias on Pendulum: DDPG's critic ended about +23 above
+# the true discounted return of its own policy, TD3's changes removed that, and the test
+# returns hardly moved, because Pendulum is easy. This notebook asks the same two
+# questions where the task is harder:
+#
+# 1. **How large is DDPG's bias on LunarLander** (the continuous version, `continuous=True`),
+#    and does TD3 remove it there too?
+# 2. **Does TD3 score better** than DDPG at the same budget on Pendulum, LunarLander and
+#    BipedalWalker, and how do both compare with the published rl-baselines3-zoo figures?
+#
+# **Terms used below** (from notebooks 04 and 10): the *bias* at a start state `s0` is the
+# critic's estimate `Q(s0, mu(s0))` minus the discounted return `sum gamma**t r_t` that the
+# noise-free policy actually collects from `s0`. An *evaluation* is a handful of episodes
+# run without exploration noise during training, on an environment of its own; a *test* is
+# the same after training, from start states the run never saw.
+#
+# ## Where the runs come from
+#
+# These runs are long (about 6 to 9 minutes each on this 2-core machine), so they are the
+# ones the README's results table reports: `benchmarks/environments.py` trained them, and
+# wrote everything they measured into `benchmarks/results/environments.json`. Each run
+# records, besides its training returns and its 10 final test episodes, a bias probe
+# (`ddpg_tf.bias.BiasProbe`: 5 fixed start states, every 10 training episodes) and an
+# evaluation (5 noise-free episodes every 20 training episodes). Neither changes the
+# training run, and their time is kept apart from the training time. This notebook reads
+# those records; to make them again (same seeds, same numbers):
+#
+# ```
+# python benchmarks/environments.py --envs LunarLander-v3 --algorithms DDPG TD3 --redo
+# python benchmarks/environments.py --envs BipedalWalker-v3 --algorithms TD3
+# ```
+
+# %%
+import ddpg_tf  # first: importing it hides TensorFlow's start-up log lines
+import json
+from pathlib import Path
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+from ddpg_tf.course import on_step_grid
+
+RESULTS_PATH = Path("..") / "benchmarks" / "results" / "environments.json"
+if not RESULTS_PATH.is_file():
+    raise FileNotFoundError(f"{RESULTS_PATH} is missing: run benchmarks/environments.py first (see above)")
+results = json.loads(RESULTS_PATH.read_text())
+runs = results["runs"]
+
+
+def runs_of(env_id, algorithm):
+    found = [r for r in runs if r["env"] == env_id and r.get("algorithm", "DDPG") == algorithm]
+    return sorted(found, key=lambda r: r["seed"])
+
+
+print("machine:", results["machine"])
+print("gradient steps per call:", results["settings"]["update_every"], "| batch:", results["settings"]["batch_size"])
+print("measured during each run:", results["settings"]["measure"])
+for env_id in ("Pendulum-v1", "LunarLander-v3", "BipedalWalker-v3"):
+    setting = results["settings"]["per_env"][env_id]
+    print(f"\n{env_id}: {setting['steps']:,} steps per run; {setting['why']}")
+    for algorithm in ("DDPG", "TD3"):
+        mine = runs_of(env_id, algorithm)
+        seconds = [r["train_seconds"] for r in mine]
+        measured = "with" if all(r.get("probes") for r in mine) else "without"
+        print(f"  {algorithm}: seeds {[r['seed'] for r in mine]}, training {np.mean(seconds):.0f} s per run "
+              f"({min(seconds):.0f}-{max(seconds):.0f}), {measured} bias probes and evaluations")
+
+# %% [markdown]
+# TD3 here is `ddpg_tf`'s DDPG agent with its three changes switched on, as the TD3 paper
+# sets them: `twin_critics=True`, `target_policy_noise=0.2`, `target_noise_clip=0.5`,
+# `policy_delay=2`. Everything else (networks, learning rates, exploration noise, warm-up)
+# is the same as DDPG's for each task.
+
+# %%
+print(json.dumps(results["settings"]["algorithms"], indent=1))
+
+# %% [markdown]
+# ## 1. The bias on LunarLander
+#
+# Runs do not take the same number of steps per episode (a lander that crashes ends its
+# episode early, one that hovers uses all 1000 steps), so each seed's probes are
+# interpolated onto a common grid of environment steps before taking the mean and range
+# over seeds.
+
+# %%
+LANDER = "LunarLander-v3"
+GRID = np.arange(0, results["settings"]["per_env"][LANDER]["steps"] + 1, 2_500)
+
+
+def across_seeds(env_id, algorithm, records_key, field):
+    values = np.array([on_step_grid(r[records_key], field, GRID) for r in runs_of(env_id, algorithm)])
+    covered = ~np.isnan(values).any(axis=0)  # grid points every seed reached
+    return GRID[covered] / 1000, values[:, covered]
+
+
+figure, axes = plt.subplots(1, 2, figsize=(11, 3.8), sharey=True)
+for ax, algorithm in zip(axes, ("DDPG", "TD3")):
+    for field, style, label in (("estimate", "-", "critic's estimate"), ("return", "--", "true return")):
+        steps, values = across_seeds(LANDER, algorithm, "probes", field)
+        ax.plot(steps, values.mean(axis=0), style, label=label)
+        ax.fill_between(steps, values.min(axis=0), values.max(axis=0), alpha=0.2)
+    ax.set_title(f"{algorithm}, {len(runs_of(LANDER, algorithm))} seeds", fontsize=10)
+    ax.set_xlabel("environment steps (thousands)")
+    ax.grid(alpha=0.3)
+axes[0].set_ylabel("discounted return from 5 start states")
+axes[0].legend(fontsize=8)
+figure.suptitle("LunarLander-v3 (continuous): Q(s0, mu(s0)) against the policy's real return "
+                "(mean and range over seeds)", fontsize=11)
+figure.tight_layout()
+plt.show()
+
+# %% [markdown]
+# The bias itself, estimate minus truth, for both algorithms on one axis:
+
+# %%
+figure, ax = plt.subplots(figsize=(7.5, 4))
+for algorithm in ("DDPG", "TD3"):
+    steps, estimates = across_seeds(LANDER, algorithm, "probes", "estimate")
+    _, returns = across_seeds(LANDER, algorithm, "probes", "return")
+    bias = estimates - returns
+    ax.plot(steps, bias.mean(axis=0), label=algorithm)
+    ax.fill_between(steps, bias.min(axis=0), bias.max(axis=0), alpha=0.2)
+ax.axhline(0, color="black", linewidth=0.8)
+ax.set_xlabel("environment steps (thousands)")
+ax.set_ylabel("bias: estimate - true return")
+ax.set_title("Critic bias on LunarLander-v3 (mean and range over seeds)")
+ax.legend()
+ax.grid(alpha=0.3)
+figure.tight_layout()
+plt.show()
+
+# %% [markdown]
+# Per seed: the bias at the last probe and averaged over the second half of training, with
+# the true return it is measured against.
+
+# %%
+print(f"{'algorithm':9s} | seed | final bias | mean bias, 2nd half | final true return | final estimate")
+for algorithm in ("DDPG", "TD3"):
+    for run in runs_of(LANDER, algorithm):
+        probes = run["probes"]
+        late = [p["bias"] for p in probes if p["steps"] >= run["steps"] / 2]
+        print(f"{algorithm:9s} | {run['seed']:4d} | {probes[-1]['bias']:+10.1f} | {np.mean(late):+19.1f} | "
+              f"{probes[-1]['return']:17.1f} | {probes[-1]['estimate']:14.1f}")
+
+# %% [markdown]
+# ## 2. What the policies score while they learn
+#
+# The evaluation returns of the LunarLander runs (noise-free, 5 episodes from the same
+# start states each time), mean and range over seeds:
+
+# %%
+figure, ax = plt.subplots(figsize=(7.5, 4))
+for algorithm in ("DDPG", "TD3"):
+    steps, values = across_seeds(LANDER, algorithm, "evaluations", "mean")
+    ax.plot(steps, values.mean(axis=0), label=algorithm)
+    ax.fill_between(steps, values.min(axis=0), values.max(axis=0), alpha=0.2)
+ax.axhline(200, color="grey", linestyle=":", label="200: the task counts as solved")
+ax.set_xlabel("environment steps (thousands)")
+ax.set_ylabel("noise-free evaluation return")
+ax.set_title("LunarLander-v3 (continuous): evaluation during training")
+ax.legend(fontsize=8)
+ax.grid(alpha=0.3)
+figure.tight_layout()
+plt.show()
+
+# %% [markdown]
+# On BipedalWalker the DDPG runs predate the evaluation records, so both algorithms are
+# compared on the same footing there: the returns of their (noisy) training episodes,
+# averaged over 10 episodes, one line per seed.
+
+# %%
+WALKER = "BipedalWalker-v3"
+figure, ax = plt.subplots(figsize=(7.5, 4))
+for algorithm, color in (("DDPG", "C0"), ("TD3", "C1")):
+    for run in runs_of(WALKER, algorithm):
+        rewards = np.asarray(run["train_rewards"])
+        smoothed = np.convolve(rewards, np.ones(10) / 10, mode="valid")
+        ax.plot(np.asarray(run["curve_steps"][9:]) / 1000, smoothed, color=color, alpha=0.8,
+                label=f"{algorithm}" if run["seed"] == 0 else None)
+ax.set_xlabel("environment steps (thousands)")
+ax.set_ylabel("training return (avg of 10 episodes)")
+ax.set_title("BipedalWalker-v3: training episodes, 3 seeds each")
+ax.legend()
+ax.grid(alpha=0.3)
+figure.tight_layout()
+plt.show()
+
+# %% [markdown]
+# ## 3. DDPG against TD3 across tasks
+#
+# The final test: 10 noise-free episodes per seed, from start states no run trained on,
+# beside the figures rl-baselines3-zoo publishes for the same algorithm (with its budget,
+# larger than ours on LunarLander and BipedalWalker, and its own tuned settings).
+
+# %%
+ZOO = {  # rl-baselines3-zoo's published means ± std (its budget), as quoted in benchmarks/environments.py
+    ("Pendulum-v1", "DDPG"): "-152 ± 94 (20k)",
+    ("LunarLander-v3", "DDPG"): "230 ± 92 (300k)", ("LunarLander-v3", "TD3"): "207 ± 68 (300k)",
+    ("BipedalWalker-v3", "DDPG"): "197 ± 142 (1M)", ("BipedalWalker-v3", "TD3"): "306 ± 57 (1M)",
+}
+print(f"{'task':17s} | {'algorithm':9s} | test return, mean ± std of seeds | per seed {'':15s} | budget | "
+      "training s/run | rl-zoo")
+for env_id in ("Pendulum-v1", "LunarLander-v3", "BipedalWalker-v3"):
+    for algorithm in ("DDPG", "TD3"):
+        mine = runs_of(env_id, algorithm)
+        means = np.array([r["test_mean"] for r in mine])
+        per_seed = ", ".join(f"{m:.1f}" for m in means)
+        budget = f"{results['settings']['per_env'][env_id]['steps'] // 1000}k"
+        seconds = np.mean([r["train_seconds"] for r in mine])
+        print(f"{env_id:17s} | {algorithm:9s} | {means.mean():8.1f} ± {means.std():5.1f}{'':17s} | "
+              f"{per_seed:23s} | {budget:6s} | {seconds:14.0f} | {ZOO.get((env_id, algorithm), 'not published')}")
+
+# %% [markdown]
+# ## 4. What the runs show
+#
+# (Written from the full runs; see below.)
+#
+# ## References
+#
+# - S. Fujimoto, H. van Hoof, D. Meger (2018). *Addressing Function Approximation Error in
+#   Actor-Critic Methods.* ICML. (TD3, and the bias measurement this notebook repeats.)
+# - T. Lillicrap et al. (2015). *Continuous control with deep reinforcement learning.*
+#   arXiv:1509.02971. (DDPG.)
+# - A. Raffin et al., *RL Baselines3 Zoo* (github.com/DLR-RM/rl-baselines3-zoo): the
+#   published figures quoted in the table.
