@@ -84,6 +84,12 @@ left.legend(fontsize=8)
 figure.tight_layout()
 plt.show()
 
+# %% [markdown]
+# The same paths in numbers: how much each step's noise resembles the step before's, the
+# longest stretch the noise stays on one side of zero, and the strongest 50-step mean push.
+
+# %%
+# NBVAL_CHECK_OUTPUT
 for name, path in paths.items():
     lag1 = np.corrcoef(path[:-1], path[1:])[0, 1]
     changes = np.flatnonzero(np.diff(np.sign(path)) != 0)
