@@ -276,9 +276,9 @@ for name in VARIANTS:
 #   (DDPG), -132.7 ± 16.4, -127.2 ± 11.7 and -127.7 ± 14.8 (TD3): all three TD3 stages
 #   score a little better than DDPG, but by less than the spread of three seeds. Pendulum
 #   is easy enough that a critic 20 % too optimistic still leads to a good policy. The
-#   overestimation matters where it compounds over long horizons and sharp value
-#   landscapes, the MuJoCo tasks of the TD3 paper; the next step is the same measurement
-#   on LunarLander and BipedalWalker (`benchmarks/environments.py --algorithms TD3`).
+#   TD3 paper measured the bias on MuJoCo tasks (Hopper and Walker2d), where it ran to
+#   hundreds, and found TD3 ahead of DDPG there; notebook 11 makes the same measurement
+#   on LunarLander and compares DDPG with TD3 on LunarLander and BipedalWalker.
 #
 # The DDPG row is the same run as the README's Pendulum benchmark (same settings and
 # seeds): its test returns, -127.3, -153.2 and -138.5, match that table to the digit.
