@@ -276,8 +276,8 @@ for name in VARIANTS:
 #   (DDPG), -132.7 ± 16.4, -127.2 ± 11.7 and -127.7 ± 14.8 (TD3): all three TD3 stages
 #   score a little better than DDPG, but by less than the spread of three seeds. Pendulum
 #   is easy enough that a critic 20 % too optimistic still leads to a good policy. The
-#   TD3 paper measured the bias on MuJoCo tasks (Hopper and Walker2d), where it ran to
-#   hundreds, and found TD3 ahead of DDPG there; notebook 11 makes the same measurement
+#   TD3 paper measured the bias on MuJoCo tasks (Hopper and Walker2d), where DDPG's
+#   estimate rose well above the truth, and found TD3 ahead of DDPG there; notebook 11 makes the same measurement
 #   on LunarLander and compares DDPG with TD3 on LunarLander and BipedalWalker.
 #
 # The DDPG row is the same run as the README's Pendulum benchmark (same settings and
