@@ -277,8 +277,9 @@ for name in VARIANTS:
 #   score a little better than DDPG, but by less than the spread of three seeds. Pendulum
 #   is easy enough that a critic 20 % too optimistic still leads to a good policy. The
 #   TD3 paper measured the bias on MuJoCo tasks (Hopper and Walker2d), where DDPG's
-#   estimate rose well above the truth, and found TD3 ahead of DDPG there; notebook 11 makes the same measurement
-#   on LunarLander and compares DDPG with TD3 on LunarLander and BipedalWalker.
+#   estimate rose well above the truth, and found TD3 ahead of DDPG there; notebook 11
+#   makes the same measurement on LunarLander and compares DDPG with TD3 on LunarLander
+#   and BipedalWalker.
 #
 # The DDPG row is the same run as the README's Pendulum benchmark (same settings and
 # seeds): its test returns, -127.3, -153.2 and -138.5, match that table to the digit.
