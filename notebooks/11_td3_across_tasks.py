@@ -77,6 +77,9 @@ for env_id in ("Pendulum-v1", "LunarLander-v3", "BipedalWalker-v3"):
     print(f"\n{env_id}: {setting['steps']:,} steps per run; {setting['why']}")
     for algorithm in ("DDPG", "TD3"):
         mine = runs_of(env_id, algorithm)
+        if not mine:
+            print(f"  {algorithm}: not run yet (see the commands above)")
+            continue
         seconds = [r["train_seconds"] for r in mine]
         measured = "with" if all(r.get("probes") for r in mine) else "without"
         print(f"  {algorithm}: seeds {[r['seed'] for r in mine]}, training {np.mean(seconds):.0f} s per run "
@@ -102,6 +105,7 @@ print(json.dumps(results["settings"]["algorithms"], indent=1))
 # %%
 LANDER = "LunarLander-v3"
 GRID = np.arange(0, results["settings"]["per_env"][LANDER]["steps"] + 1, 2_500)
+WARMUP = results["settings"]["per_env"][LANDER]["warmup_steps"]
 
 
 def across_seeds(env_id, algorithm, records_key, field):
@@ -138,6 +142,7 @@ for algorithm in ("DDPG", "TD3"):
     ax.plot(steps, bias.mean(axis=0), label=algorithm)
     ax.fill_between(steps, bias.min(axis=0), bias.max(axis=0), alpha=0.2)
 ax.axhline(0, color="black", linewidth=0.8)
+ax.axvline(WARMUP / 1000, color="grey", linestyle=":", label="end of the random warm-up")
 ax.set_xlabel("environment steps (thousands)")
 ax.set_ylabel("bias: estimate - true return")
 ax.set_title("Critic bias on LunarLander-v3 (mean and range over seeds)")
@@ -172,6 +177,8 @@ for algorithm in ("DDPG", "TD3"):
     ax.plot(steps, values.mean(axis=0), label=algorithm)
     ax.fill_between(steps, values.min(axis=0), values.max(axis=0), alpha=0.2)
 ax.axhline(200, color="grey", linestyle=":", label="200: the task counts as solved")
+lowest = min(e["mean"] for algorithm in ("DDPG", "TD3") for r in runs_of(LANDER, algorithm) for e in r["evaluations"])
+ax.set_ylim(-600, 320)  # the first evaluations of some seeds go far lower (printed below)
 ax.set_xlabel("environment steps (thousands)")
 ax.set_ylabel("noise-free evaluation return")
 ax.set_title("LunarLander-v3 (continuous): evaluation during training")
@@ -179,6 +186,14 @@ ax.legend(fontsize=8)
 ax.grid(alpha=0.3)
 figure.tight_layout()
 plt.show()
+print(f"lowest evaluation (one seed, mean of its 5 episodes): {lowest:.0f}")
+for algorithm in ("DDPG", "TD3"):
+    for run in runs_of(LANDER, algorithm):
+        means = [e["mean"] for e in run["evaluations"]]
+        best = int(np.argmax(means))
+        print(f"{algorithm} seed {run['seed']}: best evaluation {means[best]:6.1f} at "
+              f"{run['evaluations'][best]['steps'] / 1000:.0f}k steps, last {means[-1]:6.1f}, "
+              f"final test {run['test_mean']:6.1f}")
 
 # %% [markdown]
 # On BipedalWalker the DDPG runs predate the evaluation records, so both algorithms are
@@ -220,6 +235,8 @@ print(f"{'task':17s} | {'algorithm':9s} | test return, mean ± std of seeds | pe
 for env_id in ("Pendulum-v1", "LunarLander-v3", "BipedalWalker-v3"):
     for algorithm in ("DDPG", "TD3"):
         mine = runs_of(env_id, algorithm)
+        if not mine:
+            continue
         means = np.array([r["test_mean"] for r in mine])
         per_seed = ", ".join(f"{m:.1f}" for m in means)
         budget = f"{results['settings']['per_env'][env_id]['steps'] // 1000}k"
