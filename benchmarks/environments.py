@@ -127,37 +127,52 @@ def table(runs: list[dict[str, Any]]) -> str:
     return "\n".join(lines)
 
 
+def curve(run: dict[str, Any], evaluated: bool) -> tuple[np.ndarray, np.ndarray]:
+    """(steps in thousands, returns): the evaluations, or the training episodes averaged over 10."""
+    if evaluated:
+        return (np.array([e["steps"] for e in run["evaluations"]]) / 1000,
+                np.array([e["mean"] for e in run["evaluations"]]))  # fmt: skip
+    return np.array(run["curve_steps"]) / 1000, moving_average(run["train_rewards"], min(10, len(run["train_rewards"])))
+
+
 def plot(runs: list[dict[str, Any]], path: Path) -> None:
+    """One panel per task. A task whose every run has evaluations shows what the noise-free
+    policy scored; one with older runs shows every run's (noisy) training episodes, so that
+    the lines of a panel always measure the same thing."""
     env_ids = [env_id for env_id in SETTINGS if any(r["env"] == env_id for r in runs)]
     columns = min(3, len(env_ids))
     rows = -(-len(env_ids) // columns)
-    figure = Figure(figsize=(4.6 * columns, 3.6 * rows))
+    figure = Figure(figsize=(4.8 * columns, 3.7 * rows))
     grid = figure.subplots(rows, columns, squeeze=False).ravel()
     for axes in grid[len(env_ids) :]:
         axes.set_visible(False)
     for axes, env_id in zip(grid, env_ids):
-        for r in (r for r in runs if r["env"] == env_id):
+        mine = [r for r in runs if r["env"] == env_id]
+        evaluated = all(r.get("evaluations") for r in mine)
+        values = []
+        for r in mine:
             algorithm = algorithm_of(r)
-            style = "-" if algorithm == "DDPG" else "--"
-            if r.get("evaluations"):  # what the noise-free policy scored
-                steps = np.array([e["steps"] for e in r["evaluations"]]) / 1000
-                axes.plot(steps, [e["mean"] for e in r["evaluations"]], style, marker="o", markersize=2,
-                          label=f"{algorithm} seed {r['seed']}, evaluation")  # fmt: skip
-            else:  # runs from before evaluations were recorded: the noisy training episodes
-                smoothed = moving_average(r["train_rewards"], min(10, len(r["train_rewards"])))
-                axes.plot(np.array(r["curve_steps"]) / 1000, smoothed, style,
-                          label=f"{algorithm} seed {r['seed']}, training (avg of 10)")  # fmt: skip
-        zoo = SETTINGS[env_id]["zoo"]
-        if zoo is not None:
-            axes.axhline(zoo["mean"], color="grey", linestyle="--", label=f"rl-zoo DDPG at {zoo['steps'] // 1000}k")
-        axes.set_title(env_id, fontsize=10)
+            steps, returns = curve(r, evaluated)
+            values.extend(returns)
+            axes.plot(steps, returns, "-" if algorithm == "DDPG" else "--", marker="o" if evaluated else None,
+                      markersize=2, color=f"C{r['seed']}", label=f"{algorithm} seed {r['seed']}")  # fmt: skip
+        for algorithm, zoo, style in (("DDPG", SETTINGS[env_id]["zoo"], "-."), ("TD3", ZOO_TD3.get(env_id), ":")):
+            if zoo is not None and any(algorithm_of(r) == algorithm for r in mine):
+                axes.axhline(zoo["mean"], color="grey", linestyle=style,
+                             label=f"rl-zoo {algorithm} at {zoo['steps'] // 1000}k")  # fmt: skip
+        low, high = np.percentile(values, 2), max(values)
+        cut = min(values) < low - (high - low)  # a few early outliers would flatten the rest
+        if cut:
+            axes.set_ylim(bottom=low - 0.1 * (high - low))
+        what = "evaluation return (5 noise-free episodes)" if evaluated else "training return (avg of 10 episodes)"
+        axes.set_title(env_id + (f" (axis cut at {low - 0.1 * (high - low):.0f})" if cut else ""), fontsize=10)
         axes.set_xlabel("Environment steps (thousands)")
-        axes.set_ylabel("Episode return")
+        axes.set_ylabel(what, fontsize=8)
         axes.grid(alpha=0.3)
-        axes.legend(fontsize=7)
+        axes.legend(fontsize=6.5)
     shown = sorted({algorithm_of(r) for r in runs})
     figure.suptitle(f"{' and '.join(shown)} learning curves (ddpg_tf, settings in benchmarks/environments.py; "
-                    "evaluation: mean of 5 noise-free episodes)", fontsize=11)  # fmt: skip
+                    "solid: DDPG, dashed: TD3)", fontsize=11)  # fmt: skip
     figure.tight_layout()
     figure.savefig(path, dpi=90)
 
