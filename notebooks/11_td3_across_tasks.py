@@ -33,7 +33,7 @@
 #
 # ## Where the runs come from
 #
-# These runs are long (about 6 to 9 minutes each on this 2-core machine), so they are the
+# These runs are long (about 5 to 8 minutes each on this 2-core machine), so they are the
 # ones the README's results table reports: `benchmarks/environments.py` trained them, and
 # wrote everything they measured into `benchmarks/results/environments.json`. Each run
 # records, besides its training returns and its 10 final test episodes, a bias probe
@@ -165,6 +165,26 @@ for algorithm in ("DDPG", "TD3"):
               f"{probes[-1]['return']:17.1f} | {probes[-1]['estimate']:14.1f}")
 
 # %% [markdown]
+# **What the bias plots show.** During the first 10 000 steps the agents act at random
+# (the warm-up), but they already learn from those steps, and the probe runs their
+# current actors: these crash (true returns from -397 to -9) while the critics, near
+# their initial zero, say about 0. That is the spike at the left, the same untrained gap
+# notebook 10 found on Pendulum. After it the two algorithms part:
+#
+# - **DDPG's critic overestimates, by more than the value itself.** Its bias climbs to
+#   about +100 to +130 (mean of the seeds) between 50 000 and 100 000 steps, peaking at
+#   +181, +222 and +100 on the three seeds, and ends at +65.4, +69.3 and +51.4 (mean
+#   +62.0; +90.0 averaged over the second half). At the end its estimates, 88 to 103,
+#   are about 2.7 times the discounted return its policy really collects from these
+#   start states, 32 to 38. On Pendulum the same measurement gave +23 against a true
+#   value of about -100: on LunarLander the bias is larger in absolute terms and far
+#   larger relative to the value.
+# - **TD3's critic tracks the truth.** Its bias ends at -12.4, +7.5 and -9.4 (mean
+#   -4.8; +7.0 over the second half), with short excursions up to +83 and +77 on two
+#   seeds that come back down. Its estimates end at 27 to 34 against true returns of 27
+#   to 41.
+
+# %% [markdown]
 # ## 2. What the policies score while they learn
 #
 # The evaluation returns of the LunarLander runs (noise-free, 5 episodes from the same
@@ -196,6 +216,20 @@ for algorithm in ("DDPG", "TD3"):
               f"final test {run['test_mean']:6.1f}")
 
 # %% [markdown]
+# The two algorithms' evaluations run close together for most of the budget, between
+# about -150 and +50 from 10 000 to 110 000 steps. In the last 40 000 steps DDPG's runs climb:
+# seed 0 evaluates above 200 from about 120 000 steps (best 260.6) and tests at 233.2, seed
+# 2 reaches 141.1, seed 1 only 53.0. TD3's seed 0 touched 187.3 at 81 000 steps but did not
+# stay there (last evaluation -12.7, test 55.2), and its other seeds stay below 20. So on
+# this task and budget, the critic that overestimates by a factor of about 2.7 produced the
+# better policies, and the one that tracks the truth learned more slowly. Two of TD3's
+# changes plausibly slow it (not measured apart here): the actor takes one step for every
+# two of the critic's, half as many policy updates in the same budget (on Pendulum,
+# notebook 10 saw the delay slow early learning), and targets built from the smaller of
+# two critics pass optimistic values on more cautiously. Whether TD3 catches up at the zoo's 300 000
+# steps, where the zoo reports 207 ± 68 for TD3 and 230 ± 92 for DDPG, is not measured here.
+
+# %% [markdown]
 # On BipedalWalker the DDPG runs predate the evaluation records, so both algorithms are
 # compared on the same footing there: the returns of their (noisy) training episodes,
 # averaged over 10 episodes, one line per seed.
@@ -216,6 +250,12 @@ ax.legend()
 ax.grid(alpha=0.3)
 figure.tight_layout()
 plt.show()
+
+# %% [markdown]
+# Neither algorithm learns to walk in 150 000 steps: every training curve stays between
+# about -100 and -190 (the task charges -100 for a fall), and no seed of either moves
+# upwards by the end. TD3's seed 1 settles on one behaviour from about 12 000 steps
+# and repeats it: all its evaluations from then on give the same -124.
 
 # %% [markdown]
 # ## 3. DDPG against TD3 across tasks
@@ -247,7 +287,28 @@ for env_id in ("Pendulum-v1", "LunarLander-v3", "BipedalWalker-v3"):
 # %% [markdown]
 # ## 4. What the runs show
 #
-# (Written from the full runs; see below.)
+# From the 18 runs above (3 seeds per task and algorithm, 2-core CPU, one run at a time;
+# training took 40 to 59 s per run on Pendulum, 321 to 374 s on LunarLander and 332 to 463 s
+# on BipedalWalker):
+#
+# - **The bias is real and large on LunarLander.** DDPG's critic ends +51 to +69 above the
+#   true discounted return of its own noise-free policy, about 2.7 times that return, and
+#   was up to +100 to +220 above it in the middle of training. TD3's critic ends within -12
+#   to +8 of the truth. On Pendulum (notebook 10) the same measurement gave +23 for DDPG,
+#   about a fifth of the value; TD3's changes remove the bias on both tasks.
+# - **Removing the bias did not buy better returns at these budgets.** TD3 tests at
+#   -127.7 ± 14.8 on Pendulum (DDPG -139.7 ± 10.6, within the seed spread), -7.1 ± 46.6 on
+#   LunarLander (DDPG 116.0 ± 103.4, better on each of the three seeds) and -152.0 ± 21.3 on
+#   BipedalWalker (DDPG -122.1 ± 13.5; neither walks). With three seeds and spreads this
+#   wide, only "TD3 was not better here" is safe to say.
+# - **Our budgets are smaller than the published ones.** The zoo's figures come from
+#   300 000 steps on LunarLander (twice ours) and 1 000 000 on BipedalWalker (almost seven
+#   times ours), with settings tuned per task and algorithm; ours are the tutorial's, with
+#   the exploration changes of `benchmarks/environments.py`. At the zoo's budgets TD3's
+#   slower start may well be made up: the TD3 paper reports its gains over about a million
+#   steps. Running those budgets here would take about 12 minutes per seed on LunarLander
+#   (300 000 steps) and 50 on BipedalWalker (1 000 000), at the speeds above; `benchmarks/environments.py` resumes, so it can be
+#   spread over several sittings.
 #
 # ## References
 #
