@@ -12,10 +12,9 @@ from typing import Any
 
 import numpy as np
 
-from ddpg_tf.training import Callback
+from ddpg_tf.training import EVAL_SEED_OFFSET, Callback
 
 TEST_SEED_OFFSET = 10_000  # test episodes start from environment seeds 10_000 + seed onwards
-EVAL_SEED_OFFSET = 50_000  # evaluations during training, as in train(eval_every=...)
 
 
 class Timed(Callback):

@@ -19,6 +19,7 @@ from ddpg_tf.checks import as_finite_scalar, check_env_spaces
 from ddpg_tf.progress import ProgressBar, progress_bar_wanted
 
 EpisodeCallback = Callable[[int, float, dict[str, Any]], None]
+EVAL_SEED_OFFSET = 50_000  # evaluation episodes start from seeds 50_000 + seed: apart from training and tests
 
 
 def _check_agent_fits(agent: DDPGAgent, env: Any) -> None:
@@ -257,7 +258,7 @@ def train(
     evaluation = None
     if eval_every is not None:
         evaluation = Evaluation(agent, evaluation_env(env) if eval_env is None else eval_env, eval_every,
-                                eval_episodes, 50_000 + (seed or 0) if eval_seed is None else eval_seed,
+                                eval_episodes, EVAL_SEED_OFFSET + (seed or 0) if eval_seed is None else eval_seed,
                                 records=saved_evaluations)  # fmt: skip
         everyone.append(evaluation)
     if logdir is not None:

@@ -79,6 +79,7 @@ def test_train_and_test_measures_evaluations_and_bias_without_changing_the_run()
     assert measured["train_rewards"] == plain["train_rewards"]
     assert measured["test_rewards"] == plain["test_rewards"]
     assert plain["evaluations"] == [] and plain["probes"] == [] and plain["measure_seconds"] == 0
-    assert [(e["episode"], e["steps"], len(e["returns"])) for e in measured["evaluations"]] == [(1, 400, 2), (3, 800, 2)]
+    evaluations = [(e["episode"], e["steps"], len(e["returns"])) for e in measured["evaluations"]]
+    assert evaluations == [(1, 400, 2), (3, 800, 2)]
     assert [(p["episode"], len(p["estimates"])) for p in measured["probes"]] == [(2, 2)]
     assert measured["measure_seconds"] > 0
