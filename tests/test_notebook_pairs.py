@@ -29,3 +29,11 @@ def test_every_script_has_its_notebook(script):
 
 def test_pairing_is_configured():
     assert 'formats = "ipynb,py:percent"' in (ROOT / "jupytext.toml").read_text()
+
+
+@pytest.mark.parametrize("notebook", [p for p in NOTEBOOKS if p.parent.name in ("notebooks", "exercises")],
+                         ids=lambda p: str(p.relative_to(ROOT)))  # fmt: skip
+def test_readme_lists_every_notebook_and_exercise(notebook):
+    """The README's course and exercise tables are how learners find a notebook."""
+    link = f"]({notebook.relative_to(ROOT).as_posix()})"
+    assert link in (ROOT / "README.md").read_text(), f"README.md has no link to {notebook.relative_to(ROOT)}"
