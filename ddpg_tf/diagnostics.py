@@ -1,9 +1,10 @@
 """What the learner itself reports during training: its losses and the value its critic believes in.
 
-The returns say whether the policy got better; these say why or why not. A healthy
-run's critic loss rises while the returns change fast and settles when they settle,
-and its mean Q follows the returns the policy earns; a diverging critic shows a mean
-Q that runs away from anything the rewards allow (notebook 05 shows both).
+The returns say whether the policy got better; these say why or why not. Two signs of
+a run in trouble: a critic loss that stays orders of magnitude above a healthy run's
+(the critic chasing a target that moves with it), and a mean Q outside the range the
+rewards allow (a critic that diverges). Notebook 05 shows a healthy run beside one
+without target networks.
 """
 
 from __future__ import annotations

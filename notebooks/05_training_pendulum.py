@@ -173,6 +173,16 @@ display(Image(filename=figure_path))  # the saved file itself
 # noise.
 
 # %%
+evaluations = rewards.evaluations
+print("noise-free evaluations (mean of 5 episodes) after episodes:")
+print(", ".join(f"{e['episode']}: {e['mean']:.0f}" for e in evaluations))
+if len(evaluations) > 3:
+    late = evaluations[3:]
+    print(f"from episode {late[0]['episode']} on: means from {min(e['mean'] for e in late):.0f} to "
+          f"{max(e['mean'] for e in late):.0f}, single episodes from {min(min(e['returns']) for e in late):.0f} "
+          f"to {max(max(e['returns']) for e in late):.0f}")
+
+# %%
 rewards_array = np.asarray(rewards)
 print(f"first 10 episodes: mean {rewards_array[:10].mean():.0f}, worst {rewards_array[:10].min():.0f}")
 if len(rewards) >= 50:
@@ -222,6 +232,15 @@ def plot_diagnostics(runs, title):
 
 plot_diagnostics({"tutorial's defaults (tau = 0.005)": diagnostics.records},
                  "Pendulum-v1, seed 0: what the learner reports after each episode")
+
+# %%
+print(f"{'episodes':>9} | critic loss (median) | actor loss (mean) | mean Q (mean) | training return (mean)")
+for first, last in ((0, 24), (25, 49), (50, 99), (100, 149), (150, 199)):
+    block = [r for r in diagnostics.records[first:last + 1] if r["critic_loss"] is not None and r["mean_q"] is not None]
+    if block:
+        print(f"{first:>4}-{last:<4} | {np.median([r['critic_loss'] for r in block]):20.2f} | "
+              f"{np.mean([r['actor_loss'] for r in block]):17.1f} | {np.mean([r['mean_q'] for r in block]):13.1f} | "
+              f"{np.mean(rewards[first:last + 1]):22.0f}")
 
 # %% [markdown]
 # (Written from the full run.)

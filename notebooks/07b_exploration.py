@@ -99,6 +99,15 @@ for name, path in paths.items():
           f"mean of 50 steps up to {np.abs(np.convolve(path, np.ones(50) / 50, mode='valid')).max():.2f}")
 
 # %% [markdown]
+# Gaussian noise forgets itself at every step: its correlation with the step before is
+# about 0, it never stays on one side of zero for more than a few steps, and averaged over
+# 50 steps it nearly cancels. The OU process carries each value into the next (correlation
+# 0.99): here it stayed on one side of zero for 340 steps in a row, and its 50-step mean
+# reached 0.70, five times the Gaussian's. (Its spread is smaller than the Gaussian's over
+# these 600 steps because it starts at 0 and grows slowly, about `sigma * sqrt(dt * t)`
+# at first.)
+
+# %% [markdown]
 # ## 2. How far the car gets while it explores
 #
 # Before any learning the actor's own action is close to 0, so what the car does is
@@ -138,6 +147,14 @@ print(f"{'exploration':15s} | highest position (mean) | span of positions (mean)
 for kind in ("none", "Gaussian", "OU", "uniform random"):
     e = explore_mountain_car(kind)
     print(f"{kind:15s} | {e['rightmost']:23.2f} | {e['span']:24.2f} | {e['reached']} of {e['of']}")
+
+# %% [markdown]
+# Without noise the car barely leaves the bottom of the valley (its positions span 0.12);
+# Gaussian noise rocks it a little (0.50); OU noise and uniformly random actions take it
+# furthest (spans 0.83 and 0.91, highest positions -0.10 and -0.05). None of the 36
+# untrained episodes reached the flag: exploration alone does not solve the task, it only
+# decides whether the replay buffer ever holds a transition near the flag for the critic
+# to learn from.
 
 # %% [markdown]
 # ## 3. The learning runs
@@ -223,6 +240,10 @@ for task in TASKS:
     plt.show()
 
 # %% [markdown]
+# On the mountain car with warm-up, the "none" and "Gaussian" lines lie on top of each other
+# at 0 (the orange hides the blue): every one of those six runs ends standing still.
+
+# %% [markdown]
 # ## 5. Final test returns
 #
 # 10 noise-free episodes per seed after training, from start states no run trained on;
@@ -243,4 +264,42 @@ for task in TASKS:
 # %% [markdown]
 # ## 6. What the runs show
 #
-# (Written from the full runs.)
+# From the 36 runs above (3 seeds each; 20 000 steps per run on Pendulum, 39 to 56 s each,
+# and 50 000 on the mountain car, 98 to 132 s each; 3138 s in all, one run at a time on the
+# 2-core CPU machine):
+#
+# - **On the mountain car, the kind of noise decides everything.** Only Ornstein-Uhlenbeck
+#   noise learned reliably: with warm-up it reached the flag on every seed (test 91.2 ±
+#   1.5; per seed 92.9, 91.6, 89.2), its mean evaluation climbing from
+#   about 14 000 steps on. Gaussian noise of the same scale never did, on any seed, with or
+#   without warm-up: all six runs test at 0.0 to -0.1, a car that has learned to stand
+#   still, since every push costs `0.1 * action**2` and it never saw the +100. Section 1
+#   shows why: a push held for hundreds of steps rocks the car up the slopes, pushes that
+#   change direction every step cancel out.
+# - **OU without warm-up was unstable.** It reached the flag on two seeds (92.0, 63.4) while
+#   the third ended at -99.9, the cost of pushing at full force for all 999 steps without
+#   arriving; its evaluation curve rises and falls more than once. These are the same
+#   three runs as the README's MountainCar benchmark (same settings and seeds), and they
+#   test the same to the digit. With 10 000 steps of random warm-up first, all three seeds
+#   held on to the flag. Why the warm-up steadies it is not measured here; a plausible
+#   account is that 10 episodes of varied actions teach the critic the cost of pushing and
+#   the shape of the valley before the actor starts to follow it.
+# - **No noise at all got lucky once.** Without noise and without warm-up, seed 0 reached
+#   the flag (93.6): its untrained actor's own drifting actions happened to carry the car far
+#   enough. Seeds 1 and 2, and all three with warm-up, stand still. One seed of six is luck,
+#   not a method.
+# - **On Pendulum, exploration barely matters.** All six settings end within the seed
+#   spread: from -143.2 ± 11.7 (no noise) to -122.9 ± 9.2 (no noise, with warm-up). OU noise
+#   cost nothing measurable here (-134.1 ± 10.4 against Gaussian's -139.7 ± 10.6), nor did
+#   it help: Pendulum's reward is dense, every state says how far from upright the pendulum
+#   is, and even the actor's own changing actions explore enough (notebook 07 found the same
+#   without noise). The one consistent effect is the warm-up: it raised the test return on
+#   each of the 9 (noise, seed) pairs, by 2 to 40, and the agents evaluated after the
+#   2 000 warm-up steps already scored about -400, where those without had about -900 to
+#   -1200 at the same point. Three seeds per setting are too few to call 2 to 40 points more
+#   than a tendency.
+#
+# The lesson carries over: exploration noise is a model of how an action should be held.
+# Where a reward is far away and must be reached by a sustained push, temporally correlated
+# noise (OU) is what finds it; where every step's reward points the way, the kind of noise
+# hardly matters.
