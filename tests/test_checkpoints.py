@@ -102,15 +102,18 @@ def test_a_killed_training_process_resumes_and_loses_no_finished_episode(tmp_pat
 
 def test_ctrl_c_saves_the_finished_episodes(tmp_path):
     out = tmp_path / "run"
-    command = [sys.executable, "-m", "ddpg_tf", "train", "--episodes", "50", "--max-steps", "60", "--seed", "0",
+    command = [sys.executable, "-m", "ddpg_tf", "train", "--episodes", "60", "--max-steps", "60", "--seed", "0",
                "--checkpoint-every", "1000", "--test-episodes", "0", "--out", str(out)]  # fmt: skip
     process = subprocess.Popen(command, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
-    for line in process.stdout:  # "Episode 0, ..." is printed once the first episode has finished
-        if line.startswith("Episode 0,"):
+    # Wait for "Episode 10, ...": by then the update is compiled. A SIGINT sent 1 s after
+    # episode 0, while TensorFlow was most likely tracing and compiling the first update,
+    # was once ignored in a CI run (the run finished normally).
+    for line in process.stdout:
+        if line.startswith("Episode 10,"):
             break
-    time.sleep(1.0)
+    time.sleep(0.5)
     process.send_signal(signal.SIGINT)
     remaining, _ = process.communicate(timeout=120)
     assert process.returncode != 0 and "Interrupted:" in remaining
     rewards = json.loads((out / "checkpoint" / "latest" / "progress.json").read_text())["rewards"]
-    assert 1 <= len(rewards) < 50  # only the interrupt wrote it: checkpoint_every is 1000
+    assert 11 <= len(rewards) < 60  # only the interrupt wrote it: checkpoint_every is 1000
