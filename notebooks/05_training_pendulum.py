@@ -169,8 +169,12 @@ display(Image(filename=figure_path))  # the saved file itself
 # The spread that remains is not the policy getting worse and better. The starting angle
 # changes from episode to episode (a start near upright needs almost no work, a start
 # hanging down needs a full swing-up), and every training action still carries noise of
-# standard deviation 0.2, which never decays here. Notebook 06 tests the policy without
-# noise.
+# standard deviation 0.2, which never decays here. The green line shows it: the noise-free
+# evaluations, always from the same 5 start states, score -1175 after episode 9 and -818
+# after episode 19, then -172 after episode 29, and from episode 39 to the end every
+# evaluation's mean lies between -173 and -166 (numbers in the cell below). The policy
+# itself hardly changes after episode 30; the training curve's ups and downs are the noise
+# and the start states. Notebook 06 tests the policy from many more start states.
 
 # %%
 evaluations = rewards.evaluations
@@ -243,7 +247,17 @@ for first, last in ((0, 24), (25, 49), (50, 99), (100, 149), (150, 199)):
               f"{np.mean(rewards[first:last + 1]):22.0f}")
 
 # %% [markdown]
-# (Written from the full run.)
+# A healthy run, read from the figure and the table. The **critic loss** is small at first
+# (median 0.45 over episodes 0-24, when every value is still close to the first rewards),
+# grows while the policy learns to swing up and the values of different states spread
+# apart (2.11 and 3.18 over episodes 25-99), then comes down (1.31 over the last 50). It
+# never settles at zero: the targets keep moving with the critic. The **actor loss** rises
+# to about 115 near episode 30, while the critic learns how costly the hanging-down
+# states are, then falls to 18.5 on average over the last 50 episodes as the policy holds
+# the pendulum up. **Mean Q** mirrors it (-92.5 over episodes 25-49, -20.0 over the last
+# 50) and stays far inside the possible range. It is measured on replayed states, so it
+# follows what the buffer holds as well as the policy: as old, hanging-down transitions
+# make way for upright ones, the values it averages rise.
 
 # %% [markdown]
 # ### A run that does not learn
@@ -276,7 +290,18 @@ for label, records in (("tau = 0.005", diagnostics.records[:len(broken_diagnosti
           f"mean Q first {q[0]:7.1f}, last {q[-1]:7.1f}, lowest {q.min():7.1f}, highest {q.max():7.1f}")
 
 # %% [markdown]
-# (Written from the full run.)
+# Without target networks the run fails, but not in the way "divergence" usually means.
+# Its critic loss starts in the thousands and comes down, yet stays between about 30 and
+# 400 (median 188, against 1.35 for the healthy run over the same 60 episodes): every
+# update moves the target it is fitting. Its mean Q does not run away: it sits between
+# -953 and -589 (-741 at the end), inside the possible range and close to -709, the true
+# value of a constant torque of -2 that notebook 07 measured for these agents. The critic
+# has learned the value of a bad policy quite accurately, and the actor does not improve
+# (the last 10 training episodes average -1412, against -131 for the healthy run at the
+# same point). So the signs to look for in a run of your own: a critic loss that stays
+# orders of magnitude above a healthy run's, and a mean Q that settles at the level of a
+# failing policy instead of rising with the returns. A mean Q that leaves the grey band
+# (values no reward sequence can produce) is the other sign, a critic that diverges.
 
 # %% [markdown]
 # ## Saving the agent and the history
@@ -316,11 +341,12 @@ env.close()
 # * With the tutorial's loop and defaults, seed 0 learns Pendulum in about 30 episodes and
 #   keeps it: the progress lines from episode 30 to the end read between -124 and -196
 #   (-128 at episode 190; the tutorial reports -198).
-# * The 200 episodes (40,000 environment steps, one gradient step each) took 205 s in the
-#   run stored here, about 200 steps/s, on a 2-core CPU machine that other jobs (other
-#   notebooks and training runs) were using at the same time. The previous run of this
-#   notebook, with the same rewards to the last digit and nothing else running, took 153 s
-#   (about 260 steps/s). The tutorial's eager code needs over half an hour for the same
+# * The 200 episodes (40,000 environment steps, one gradient step each) took 226 s in the
+#   run stored here, about 180 steps/s, with the 20 evaluations and the diagnostics, on a
+#   2-core CPU machine where a short test ran beside it for part of the time. An earlier
+#   run of this notebook, with the same rewards to the last digit and nothing else running,
+#   took 153 s (about 260 steps/s, before evaluations and diagnostics were added). The
+#   tutorial's eager code needs over half an hour for the same
 #   run on such a machine; the package compiles each update into one XLA call
 #   and keeps the replay buffer in a preallocated array.
 # * The agent is saved in `run_dir() / "pendulum_agent"`, the rewards in
