@@ -104,10 +104,13 @@ def test_ctrl_c_saves_the_finished_episodes(tmp_path):
     out = tmp_path / "run"
     command = [sys.executable, "-m", "ddpg_tf", "train", "--episodes", "60", "--max-steps", "60", "--seed", "0",
                "--checkpoint-every", "1000", "--test-episodes", "0", "--out", str(out)]  # fmt: skip
-    process = subprocess.Popen(command, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
-    # Wait for "Episode 10, ...": by then the update is compiled. A SIGINT sent 1 s after
-    # episode 0, while TensorFlow was most likely tracing and compiling the first update,
-    # was once ignored in a CI run (the run finished normally).
+    # A shell that starts the test run in the background (`make test &`) hands every child
+    # SIGINT ignored, and Python then keeps ignoring it (no KeyboardInterrupt): the run
+    # would finish normally. The CLI's child gets the default disposition back, as it has
+    # when a user presses Ctrl-C in a terminal. Signalled after episode 10, once the
+    # update is compiled.
+    process = subprocess.Popen(command, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True,
+                               preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))  # fmt: skip
     for line in process.stdout:
         if line.startswith("Episode 10,"):
             break
