@@ -192,6 +192,7 @@ def main() -> None:
     results["machine"] = f"{platform.machine()}, {os.cpu_count()} cores"
     results["settings"] = {"update_every": UPDATE_EVERY, "batch_size": BATCH_SIZE, "per_env": SETTINGS}
     results["settings"]["algorithms"] = ALGORITHMS
+    results["settings"]["zoo_td3"] = ZOO_TD3  # the DDPG figures are in per_env
     results["settings"]["measure"] = MEASURE
     todo = [] if args.table else [(e, a, s) for e in args.envs for a in args.algorithms for s in args.seeds]
     if args.redo:

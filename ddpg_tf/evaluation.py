@@ -79,7 +79,8 @@ def train_and_test(
 
     if episodes is None and max_total_steps is None:
         raise ValueError("give a budget: episodes, max_total_steps or both")
-    env = gym.make(env_id, **dict(env_kwargs or {}))
+    env_kwargs = dict(env_kwargs or {})
+    env = gym.make(env_id, **env_kwargs)
     agent = DDPGAgent.from_env(env, seed=seed, **dict(hyperparameters or {}))
     curve_steps: list[int] = []
 
@@ -91,11 +92,11 @@ def train_and_test(
     evaluation = probe = None
     measurements: list[Timed] = []
     if eval_every is not None:
-        evaluation = Evaluation(agent, gym.make(env_id, **dict(env_kwargs or {})), eval_every, eval_episodes,
+        evaluation = Evaluation(agent, gym.make(env_id, **env_kwargs), eval_every, eval_episodes,
                                 EVAL_SEED_OFFSET + seed)  # fmt: skip
         measurements.append(Timed(evaluation))
     if probe_every is not None:
-        probe = BiasProbe(agent, env_id, probe_every, probe_seeds, probe_horizon, dict(env_kwargs or {}))
+        probe = BiasProbe(agent, env_id, probe_every, probe_seeds, probe_horizon, env_kwargs)
         measurements.append(Timed(probe))
     start = time.perf_counter()
     history = train(agent, env, 10**9 if episodes is None else episodes, batch_size=batch_size, seed=seed,

@@ -265,11 +265,16 @@ plt.show()
 # larger than ours on LunarLander and BipedalWalker, and its own tuned settings).
 
 # %%
-ZOO = {  # rl-baselines3-zoo's published means ± std (its budget), as quoted in benchmarks/environments.py
-    ("Pendulum-v1", "DDPG"): "-152 ± 94 (20k)",
-    ("LunarLander-v3", "DDPG"): "230 ± 92 (300k)", ("LunarLander-v3", "TD3"): "207 ± 68 (300k)",
-    ("BipedalWalker-v3", "DDPG"): "197 ± 142 (1M)", ("BipedalWalker-v3", "TD3"): "306 ± 57 (1M)",
-}
+def zoo_figure(env_id, algorithm):
+    """rl-baselines3-zoo's published mean ± std (its budget), as benchmarks/environments.py quotes it."""
+    settings = results["settings"]
+    zoo = settings["per_env"][env_id]["zoo"] if algorithm == "DDPG" else settings["zoo_td3"].get(env_id)
+    if zoo is None:
+        return "not published"
+    steps = f"{zoo['steps'] // 1_000_000}M" if zoo["steps"] >= 1_000_000 else f"{zoo['steps'] // 1000}k"
+    return f"{zoo['mean']:g}" + (f" ± {zoo['std']:g}" if zoo["std"] is not None else "") + f" ({steps})"
+
+
 print(f"{'task':17s} | {'algorithm':9s} | test return, mean ± std of seeds | per seed {'':15s} | budget | "
       "training s/run | rl-zoo")
 for env_id in ("Pendulum-v1", "LunarLander-v3", "BipedalWalker-v3"):
@@ -282,7 +287,7 @@ for env_id in ("Pendulum-v1", "LunarLander-v3", "BipedalWalker-v3"):
         budget = f"{results['settings']['per_env'][env_id]['steps'] // 1000}k"
         seconds = np.mean([r["train_seconds"] for r in mine])
         print(f"{env_id:17s} | {algorithm:9s} | {means.mean():8.1f} ± {means.std():5.1f}{'':17s} | "
-              f"{per_seed:23s} | {budget:6s} | {seconds:14.0f} | {ZOO.get((env_id, algorithm), 'not published')}")
+              f"{per_seed:23s} | {budget:6s} | {seconds:14.0f} | {zoo_figure(env_id, algorithm)}")
 
 # %% [markdown]
 # ## 4. What the runs show
