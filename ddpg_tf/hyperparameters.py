@@ -48,8 +48,10 @@ class Hyperparameters:
     final_layer_init: float | None = _field(None, "weights and biases of the actor's and the critic's output layers "
                                             "drawn from U(-w, w) (the DDPG paper: 0.003); None: Keras' default "
                                             "(Glorot uniform, zero bias), the tutorial's", type=float)  # fmt: skip
-    critic_weight_decay: float = _field(0.0, "L2 penalty on the critic's kernels, added to its loss (the DDPG paper: "
-                                        "0.01); 0: none, the tutorial's")  # fmt: skip
+    critic_weight_decay: float = _field(0.0, "L2 penalty critic_weight_decay * sum(w**2) over the critic's kernels, "
+                                        "added to its loss (the DDPG paper: 0.01; PyTorch's Adam weight_decay and "
+                                        "Baselines' l2_regularizer of the same value decay half as fast); 0: none, "
+                                        "the tutorial's")  # fmt: skip
     prioritized_replay: bool = _field(False, "sample by TD error (Schaul et al. 2015) instead of uniformly")
     per_alpha: float = _field(0.6, "prioritized replay: how strongly priorities skew sampling, in [0, 1]")
     per_beta: float = _field(0.4, "prioritized replay: initial importance-weight exponent, annealed to 1")

@@ -1,0 +1,231 @@
+# ---
+# jupyter:
+#   jupytext:
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#       format_version: '1.3'
+#       jupytext_version: 1.19.6
+#   kernelspec:
+#     display_name: Python 3 (ipykernel)
+#     language: python
+#     name: python3
+# ---
+
+# %% [markdown]
+# # 07c · The DDPG paper's other details: output-layer initialisation and critic weight decay
+#
+# The tutorial builds its networks with Keras' defaults and trains the critic on the
+# Bellman error alone. The DDPG paper (Lillicrap et al. 2015, section 7) did two more
+# things, and a third that has since gone out of use:
+#
+# - **Small output layers.** The last layer of the actor and of the critic starts with
+#   weights and biases drawn from `U(-3e-3, 3e-3)`, "to ensure the initial outputs for the
+#   policy and value estimates were near zero". Keras' default (Glorot uniform weights,
+#   zero bias) gives output weights of about `+-0.14` for a 300-unit layer.
+#   `DDPGAgent(final_layer_init=3e-3)`.
+# - **L2 weight decay on the critic**, `1e-2`: here a penalty `0.01 * sum(w**2)` over the
+#   critic's kernels added to its loss, which keeps its weights small.
+#   `DDPGAgent(critic_weight_decay=1e-2)`. The paper does not say how its `1e-2` was
+#   applied, and implementations differ by a factor of two: the gradient of our penalty
+#   is `0.02 * w`, while PyTorch's `Adam(weight_decay=1e-2)` (the TD3 authors' copy of the
+#   original DDPG) and OpenAI Baselines' `l2_regularizer(1e-2)` (which halves the sum of
+#   squares) add `0.01 * w`. The runs below use ours, twice as strong as theirs.
+# - **Batch normalisation** of the states and hidden layers, so that one set of settings
+#   worked on tasks whose observations have very different scales. The implementations
+#   most people use today (Stable-Baselines3, Spinning Up, CleanRL, the TD3 authors' code)
+#   leave it out. A reason often given, which this course has not measured: a minibatch
+#   from the replay buffer mixes states from many old policies, so its statistics differ
+#   from those of the states the current policy acts on one at a time. Layer
+#   normalisation (`layer_norm=True`, exercise 3) normalises each sample on its own and
+#   has no such gap; OpenAI Baselines offered it as an option.
+#
+# The tutorial's defaults stay the package's defaults. This notebook measures what each
+# of the first two changes does, alone, on Pendulum and on a MuJoCo arm.
+
+# %%
+import ddpg_tf  # first: importing it hides TensorFlow's start-up log lines
+
+import gymnasium as gym
+import matplotlib.pyplot as plt
+import numpy as np
+
+from ddpg_tf import DDPGAgent, train
+from ddpg_tf.course import budget, is_quick, load_or_run, on_step_grid, run_dir
+from ddpg_tf.evaluation import train_and_test
+
+print("quick mode" if is_quick() else "full mode", "- artifacts in", run_dir())
+
+# %% [markdown]
+# ## 1. What the initialisation changes before any training
+#
+# 1000 random Pendulum states through an untrained actor and critic (seed 0), with
+# Keras' default output layer and with the paper's. The actor's output passes through
+# `tanh` and is scaled to the torque range [-2, 2]. The last line is the size of the
+# weight-decay penalty that would be added to this critic's loss.
+
+# %%
+# NBVAL_CHECK_OUTPUT
+states = np.random.default_rng(0).uniform([-1, -1, -8], [1, 1, 8], size=(1000, 3)).astype(np.float32)
+untrained = {"Keras default": DDPGAgent(3, 1, 2.0, seed=0), "paper, U(-3e-3, 3e-3)": DDPGAgent(3, 1, 2.0, seed=0,
+                                                                                                final_layer_init=3e-3)}
+for name, agent in untrained.items():
+    actions = agent.actor(states).numpy()[:, 0]
+    q = agent.critic(states, actions[:, None]).numpy()[:, 0]
+    print(f"{name:22s}: actions from {actions.min():+.3f} to {actions.max():+.3f} (std {actions.std():.3f}); "
+          f"Q from {q.min():+.3f} to {q.max():+.3f}")
+kernels = [v for v in untrained["Keras default"].critic.trainable_variables if v.path.endswith("kernel")]
+penalty = 1e-2 * sum(float(np.sum(np.square(kernel.numpy()))) for kernel in kernels)
+print(f"weight decay's penalty on the untrained critic, 0.01 * sum(w**2) over its kernels: {penalty:.2f}")
+
+# %% [markdown]
+# ## 2. The runs
+#
+# Three settings (the default, the paper's output layers alone, the paper's weight decay
+# alone) on two tasks, 5 seeds each: 30 runs of 20 000 environment steps, with 50 gradient
+# steps every 50 environment steps, noise-free evaluation episodes during training and
+# 10 noise-free test episodes at the end (`ddpg_tf.evaluation.train_and_test`).
+# Pendulum-v1 uses the tutorial's settings; Reacher-v5 (a MuJoCo two-joint arm, 50-step
+# episodes, notebook 09) uses those of `benchmarks/environments.py` (noise 0.1, 5 000
+# random warm-up steps) at a smaller budget than its 50 000 steps.
+
+# %%
+TASKS = {
+    "Pendulum-v1": {"agent": {}, "steps": budget(20_000, 400), "warmup_steps": 0,
+                    "eval_every": budget(10, 1), "eval_episodes": budget(5, 1)},
+    "Reacher-v5": {"agent": {"noise_stddev": 0.1}, "steps": budget(20_000, 100), "warmup_steps": budget(5_000, 50),
+                   "eval_every": budget(40, 1), "eval_episodes": budget(10, 1)},
+}
+VARIANTS = {"default (Keras init, no decay)": {}, "paper's output layers": {"final_layer_init": 3e-3},
+            "critic weight decay 1e-2": {"critic_weight_decay": 1e-2}}
+VARIANTS = budget(VARIANTS, dict(list(VARIANTS.items())[1:2]))  # quick mode (tests): one run per task
+SEEDS = budget([0, 1, 2, 3, 4], [0])
+TEST_EPISODES = budget(10, 1)
+SETTINGS = {"tasks": TASKS, "variants": VARIANTS, "seeds": SEEDS, "test_episodes": TEST_EPISODES}
+KEYS = [f"{task}|{variant}|{seed}" for task in TASKS for variant in VARIANTS for seed in SEEDS]
+
+
+def run_one(key):
+    task, variant, seed = key.split("|")
+    setting = TASKS[task]
+    outcome = train_and_test(task, int(seed), hyperparameters={**setting["agent"], **VARIANTS[variant]},
+                             max_total_steps=setting["steps"], warmup_steps=setting["warmup_steps"],
+                             test_episodes=TEST_EPISODES, eval_every=setting["eval_every"],
+                             eval_episodes=setting["eval_episodes"])
+    return {"test": outcome["test_rewards"], "evaluations": outcome["evaluations"], "seconds": outcome["train_seconds"]}
+
+
+def report(key, run):
+    print(f"{key.replace('|', ', '):52s}: test {np.mean(run['test']):7.1f}, trained {run['seconds']:.0f} s", flush=True)
+
+
+runs = load_or_run(run_dir() / "paper_details.json", SETTINGS, KEYS, run_one, report)
+
+# %% [markdown]
+# ## 3. Learning curves and final tests
+#
+# One thin line per seed and a thick line for the median over seeds: on Pendulum a single
+# seed that never swings up would drag a mean far below the other four.
+
+# %%
+figure, axes = plt.subplots(1, len(TASKS), figsize=(6.2 * len(TASKS), 3.8))
+for ax, task in zip(axes, TASKS):
+    grid = np.linspace(0, TASKS[task]["steps"], 41)
+    for i, variant in enumerate(VARIANTS):
+        values = np.array([on_step_grid(runs[f"{task}|{variant}|{seed}"]["evaluations"], "mean", grid)
+                           for seed in SEEDS])
+        covered = ~np.isnan(values).any(axis=0)
+        for row in values:
+            ax.plot(grid[covered] / 1000, row[covered], color=f"C{i}", alpha=0.25, linewidth=0.8)
+        ax.plot(grid[covered] / 1000, np.median(values[:, covered], axis=0), color=f"C{i}", linewidth=2,
+                label=variant)
+    ax.set_title(task, fontsize=10)
+    ax.set_xlabel("environment steps (thousands)")
+    ax.set_ylabel("noise-free evaluation return")
+    ax.grid(alpha=0.3)
+axes[0].legend(fontsize=8)
+figure.suptitle(f"The DDPG paper's details, one at a time ({len(SEEDS)} seeds: thin lines; median: thick)",
+                fontsize=11)
+figure.tight_layout()
+plt.show()
+
+# %%
+for task in TASKS:
+    print(f"{task} ({TASKS[task]['steps']:,} steps per run, mean of {TEST_EPISODES} test episodes per seed)")
+    for variant in VARIANTS:
+        chosen = [runs[f"{task}|{variant}|{seed}"] for seed in SEEDS]
+        means = np.array([np.mean(r["test"]) for r in chosen])
+        print(f"  {variant:31s}: median {np.median(means):7.1f}, mean {means.mean():8.1f} ± {means.std():5.1f} | "
+              f"{', '.join(f'{m:.1f}' for m in means)} | {np.mean([r['seconds'] for r in chosen]):.0f} s/run")
+
+# %% [markdown]
+# ## 4. Seed 4 up close
+#
+# On Pendulum, seed 4 scored exactly -1462.32 at its first evaluation (after 2 000 steps)
+# under all three settings, the same five returns each time, and under the default it
+# never scored anything else. Identical returns from different networks mean identical
+# actions. Training seed 4 (and seed 0 beside it) again for those first 2 000 steps, with
+# the same settings as the runs above, shows what the actor does then on 500 Pendulum
+# states (angles and speeds drawn uniformly): the spread of its torques, and the share of
+# states where it pushes to the bound of +-2.
+
+# %%
+angles = np.random.default_rng(123).uniform(-np.pi, np.pi, 500)
+speeds = np.random.default_rng(456).uniform(-8.0, 8.0, 500)
+probe_states = np.stack([np.cos(angles), np.sin(angles), speeds], axis=1).astype(np.float32)
+EARLY_STEPS = budget(2_000, 100)
+EARLY_VARIANTS = {"default (Keras init, no decay)": {}, "paper's output layers": {"final_layer_init": 3e-3}}
+for variant, options in EARLY_VARIANTS.items():
+    for seed in (0, 4):
+        env = gym.make("Pendulum-v1")
+        agent = DDPGAgent.from_env(env, seed=seed, **options)
+        train(agent, env, 10**9, seed=seed, update_every=50, max_total_steps=EARLY_STEPS, verbose=False)
+        torques = agent.actor(probe_states).numpy()[:, 0]
+        print(f"{variant:31s} seed {seed}, after {EARLY_STEPS:,} steps: torque spread {torques.std():.3f}, "
+              f"mean {torques.mean():+.3f}, at the bound in {np.mean(np.abs(torques) > 1.98):.0%} of states")
+
+# %% [markdown]
+# ## 5. What the runs show
+#
+# These runs: 5 seeds per setting, 20 000 environment steps each, on a 2-core CPU machine
+# (about 1 minute of training per run, 34 minutes for all 30; a short test ran beside
+# the first runs). Five seeds are enough to see a large effect and too few to rank
+# settings that differ by less than their seed spread.
+#
+# - **Before training**, the paper's output layers do what the paper says: the untrained
+#   actor's torques lie between -0.002 and +0.031 and the critic's Q within +-0.011,
+#   where Keras' default already gives torques up to +1.29 and Q up to +0.86.
+# - **On Pendulum the three settings learn alike on the seeds that learn** (test means
+#   -114 to -153: seeds 0 to 3 under the default and the paper's output layers, seeds 0
+#   to 2 under weight decay; medians -138.5, -144.1 and -133.9). They differ in the
+#   failures, and five seeds cannot say whether that is chance: seed 4 never learned
+#   under the default (-1348.8); with the paper's output layers it swung up in 4 of its
+#   10 test episodes (-717.3); with weight decay seeds 3 and 4 both stayed partly failed
+#   (-643.7, -722.2).
+# - **Seed 4's failure is an actor pinned at the bound.** After 2 000 steps its actor
+#   gives -2.0 in every one of the 500 probe states (spread 0.000), under the default and
+#   under the paper's output layers alike, while seed 0's actors spread their torques
+#   (about 1.8). Starting near zero does not stop the actor from being pushed to the bound
+#   in the first updates; once `tanh` is saturated its gradient is close to zero, and the
+#   default run never left it. Exercise 3 meets the same failure with layer normalisation.
+# - **On Reacher the paper's output layers change nothing measurable** (-4.4 +- 0.4
+#   against -4.6 +- 0.6), and **the critic's weight decay hurts on every seed**: -7.9 +- 0.8,
+#   with a median evaluation curve that stays between -10 and -8.5 throughout, where the
+#   default's climbs to about -3.5. A reading we did not test: the penalty is the same
+#   whatever the rewards' scale (3.52 on the untrained critic, above), while Reacher's
+#   rewards are small (about -0.1 to -0.2 per step, from returns of -4 to -10 over 50
+#   steps), so the penalty can outweigh the Bellman error it is added to and hold the
+#   critic near zero.
+#
+# What to take away: the paper's initialisation is harmless and makes the first outputs
+# small, but it is not what decides whether DDPG learns on these tasks; its weight decay
+# of `1e-2` (in our form, twice the decay of the PyTorch and Baselines versions) is a
+# setting for the paper's tasks, not a default to copy: the TD3 authors' own TD3 leaves
+# it out. Whether half the decay would still hurt on Reacher, these runs do not say. Both
+# stay options (`final_layer_init`, `critic_weight_decay`), off by default.
+#
+# ## References
+#
+# - T. Lillicrap et al. (2015). *Continuous control with deep reinforcement learning.*
+#   arXiv:1509.02971 (section 7: the initialisation, the weight decay, batch normalisation).
+# - J. L. Ba, J. R. Kiros, G. E. Hinton (2016). *Layer normalization.* arXiv:1607.06450.
