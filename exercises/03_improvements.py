@@ -229,6 +229,15 @@ ok_task3 = check("Task 3: adapt_param_stddev", check_adapt)
 # only its own change, on the same seeds and the same budget, then runs five noise-free
 # test episodes. This cell uses the package's implementations, so it runs whether or not
 # the tasks above are done.
+#
+# Two variants come from the DDPG paper rather than from the tutorial's list: its small
+# output layers (`final_layer_init=3e-3`: the last layer of actor and critic starts in
+# `U(-3e-3, 3e-3)`, notebook 07c), alone and together with layer normalisation. OpenAI
+# Baselines used that pair, and an earlier run of this notebook found layer norm failing
+# with an actor that gave the same action in every state. To see that when it happens,
+# every run also records, before training and after each episode, what the actor does on
+# 500 fixed Pendulum states: the spread (standard deviation) of its torques, and the share
+# of states where it pushes to within 1% of the bound of +-2.
 
 # %%
 VARIANTS = {
@@ -236,38 +245,55 @@ VARIANTS = {
     "prioritized replay": {"prioritized_replay": True},
     "parameter noise": {"noise_type": "parameter"},
     "layer norm": {"layer_norm": True},
+    "paper's output layers": {"final_layer_init": 3e-3},
+    "layer norm + paper's output layers": {"layer_norm": True, "final_layer_init": 3e-3},
 }
-SEEDS = budget([0, 1, 2], [0])
+QUICK_VARIANTS = ["prioritized replay", "parameter noise", "layer norm + paper's output layers"]
+VARIANTS = budget(VARIANTS, {name: VARIANTS[name] for name in QUICK_VARIANTS})  # quick mode: every option once
+SEEDS = budget([0, 1, 2, 3, 4], [0])
 EPISODES = budget(50, 2)
 MAX_STEPS = budget(200, 50)
+
+angles = np.random.default_rng(123).uniform(-np.pi, np.pi, 500)
+speeds = np.random.default_rng(456).uniform(-8.0, 8.0, 500)
+PROBE_STATES = np.stack([np.cos(angles), np.sin(angles), speeds], axis=1).astype(np.float32)
+
+
+def action_spread(agent):
+    """How differently the actor treats the probe states: torque spread, and the share pinned at the bound."""
+    torques = agent.actor(PROBE_STATES).numpy()[:, 0]
+    return float(torques.std()), float(np.mean(np.abs(torques) > 0.99 * agent.action_high[0]))
+
 
 results = {}
 for name, options in VARIANTS.items():
     for seed in SEEDS:
         env = gym.make("Pendulum-v1")
         agent = DDPGAgent.from_env(env, seed=seed, **options)
-        history = train(agent, env, num_episodes=EPISODES, max_steps=MAX_STEPS, seed=seed, verbose=False)
+        spreads = [action_spread(agent)]
+        history = train(agent, env, num_episodes=EPISODES, max_steps=MAX_STEPS, seed=seed, verbose=False,
+                        on_episode_end=lambda episode, reward, info: spreads.append(action_spread(agent)))
         tests = test_agent(agent, env, episodes=5, max_steps=MAX_STEPS, seed=10_000 + seed, verbose=False)
-        results[name, seed] = {"history": history, "test": float(np.mean(tests))}
-        print(f"{name:>18}, seed {seed}: last-10 average {np.mean(history[-10:]):8.1f}, test mean {np.mean(tests):8.1f}")
+        results[name, seed] = {"history": history, "test": float(np.mean(tests)), "spreads": np.array(spreads)}
+        print(f"{name:>34}, seed {seed}: last-10 average {np.mean(history[-10:]):8.1f}, "
+              f"test mean {np.mean(tests):8.1f}, torque spread {spreads[0][0]:.2f} -> {spreads[-1][0]:.2f}")
 
 # %%
-fig, (left, right) = plt.subplots(1, 2, figsize=(13, 4.2))
-for name in VARIANTS:
+fig, (left, right) = plt.subplots(1, 2, figsize=(14, 4.6))
+for i, name in enumerate(VARIANTS):
     curves = np.array([moving_average(results[name, s]["history"], 5) for s in SEEDS])
-    line, = left.plot(curves.mean(axis=0), label=name)
-    left.fill_between(np.arange(curves.shape[1]), curves.min(axis=0), curves.max(axis=0),
-                      color=line.get_color(), alpha=0.15)
+    left.plot(curves.mean(axis=0), color=f"C{i}", label=name)
+    left.fill_between(np.arange(curves.shape[1]), curves.min(axis=0), curves.max(axis=0), color=f"C{i}", alpha=0.12)
 left.set_title(f"Learning curves: mean and min-max over {len(SEEDS)} seed(s)")
 left.set_xlabel("Episode")
 left.set_ylabel("Total Reward (5-episode average)")
-left.legend()
+left.legend(fontsize=8)
 left.grid(alpha=0.3)
 for i, name in enumerate(VARIANTS):
     tests = [results[name, s]["test"] for s in SEEDS]
     right.scatter([i] * len(tests), tests, color=f"C{i}", zorder=3)
     right.bar(i, np.mean(tests), color=f"C{i}", alpha=0.4)
-right.set_xticks(range(len(VARIANTS)), list(VARIANTS), rotation=15)
+right.set_xticks(range(len(VARIANTS)), [name.replace(" + ", " +\n") for name in VARIANTS], rotation=20, fontsize=8)
 right.set_title("Noise-free test return after training (dots: seeds)")
 right.set_ylabel("Mean of 5 test episodes")
 right.grid(alpha=0.3, axis="y")
@@ -281,8 +307,43 @@ def first_episode_above(history, level=-400, window=5):
     return int(hits[0]) if len(hits) else None
 
 
-print(f"{'variant':>18} | test mean per seed | first episode whose 5-episode average beats -400")
+print(f"{'variant':>34} | mean ± std of the seeds | test mean per seed | first episode whose 5-episode average beats -400")
 for name in VARIANTS:
     tests = [round(results[name, s]["test"], 1) for s in SEEDS]
     firsts = [first_episode_above(results[name, s]["history"]) for s in SEEDS]
-    print(f"{name:>18} | {tests} | {firsts}")
+    print(f"{name:>34} | {np.mean(tests):7.1f} ± {np.std(tests):5.1f} | {tests} | {firsts}")
+
+# %% [markdown]
+# ### What the actor does on the 500 probe states
+#
+# A healthy actor gives different torques in different states. One whose spread falls to
+# zero gives one torque everywhere; if that torque sits at the bound, the `tanh` in front of
+# it is saturated and the actor's gradient, which passes through that `tanh`, is close to
+# zero.
+
+# %%
+SPREAD_VARIANTS = [name for name in VARIANTS if name in ("plain DDPG", "layer norm", "paper's output layers",
+                                                          "layer norm + paper's output layers")]
+fig, (left, right) = plt.subplots(1, 2, figsize=(13, 4.2))
+for name in SPREAD_VARIANTS:
+    colour = f"C{list(VARIANTS).index(name)}"
+    for k, seed in enumerate(SEEDS):
+        spreads = results[name, seed]["spreads"]
+        left.plot(spreads[:, 0], color=colour, alpha=0.7, label=name if k == 0 else None)
+        right.plot(100 * spreads[:, 1], color=colour, alpha=0.7, label=name if k == 0 else None)
+left.set_title("Spread of the actor's torques over the probe states (one line per seed)")
+left.set_ylabel("standard deviation of the torque")
+right.set_title("Probe states where the actor pushes to the bound")
+right.set_ylabel("% of states with |torque| > 1.98")
+for ax in (left, right):
+    ax.set_xlabel("Episodes trained (0: untrained)")
+    ax.grid(alpha=0.3)
+left.legend(fontsize=8)
+fig.tight_layout()
+plt.show()
+
+print(f"{'variant':>34} | torque spread untrained -> trained, per seed | % of states at the bound when trained")
+for name in SPREAD_VARIANTS:
+    before_after = [f"{results[name, s]['spreads'][0, 0]:.2f}->{results[name, s]['spreads'][-1, 0]:.2f}" for s in SEEDS]
+    pinned = [f"{100 * results[name, s]['spreads'][-1, 1]:.0f}" for s in SEEDS]
+    print(f"{name:>34} | {', '.join(before_after)} | {', '.join(pinned)}")

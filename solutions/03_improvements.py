@@ -245,6 +245,15 @@ ok_task3 = check("Task 3: adapt_param_stddev", check_adapt)
 # only its own change, on the same seeds and the same budget, then runs five noise-free
 # test episodes. This cell uses the package's implementations, so it runs whether or not
 # the tasks above are done.
+#
+# Two variants come from the DDPG paper rather than from the tutorial's list: its small
+# output layers (`final_layer_init=3e-3`: the last layer of actor and critic starts in
+# `U(-3e-3, 3e-3)`, notebook 07c), alone and together with layer normalisation. OpenAI
+# Baselines used that pair, and an earlier run of this notebook found layer norm failing
+# with an actor that gave the same action in every state. To see that when it happens,
+# every run also records, before training and after each episode, what the actor does on
+# 500 fixed Pendulum states: the spread (standard deviation) of its torques, and the share
+# of states where it pushes to within 1% of the bound of +-2.
 
 # %%
 VARIANTS = {
@@ -252,38 +261,55 @@ VARIANTS = {
     "prioritized replay": {"prioritized_replay": True},
     "parameter noise": {"noise_type": "parameter"},
     "layer norm": {"layer_norm": True},
+    "paper's output layers": {"final_layer_init": 3e-3},
+    "layer norm + paper's output layers": {"layer_norm": True, "final_layer_init": 3e-3},
 }
-SEEDS = budget([0, 1, 2], [0])
+QUICK_VARIANTS = ["prioritized replay", "parameter noise", "layer norm + paper's output layers"]
+VARIANTS = budget(VARIANTS, {name: VARIANTS[name] for name in QUICK_VARIANTS})  # quick mode: every option once
+SEEDS = budget([0, 1, 2, 3, 4], [0])
 EPISODES = budget(50, 2)
 MAX_STEPS = budget(200, 50)
+
+angles = np.random.default_rng(123).uniform(-np.pi, np.pi, 500)
+speeds = np.random.default_rng(456).uniform(-8.0, 8.0, 500)
+PROBE_STATES = np.stack([np.cos(angles), np.sin(angles), speeds], axis=1).astype(np.float32)
+
+
+def action_spread(agent):
+    """How differently the actor treats the probe states: torque spread, and the share pinned at the bound."""
+    torques = agent.actor(PROBE_STATES).numpy()[:, 0]
+    return float(torques.std()), float(np.mean(np.abs(torques) > 0.99 * agent.action_high[0]))
+
 
 results = {}
 for name, options in VARIANTS.items():
     for seed in SEEDS:
         env = gym.make("Pendulum-v1")
         agent = DDPGAgent.from_env(env, seed=seed, **options)
-        history = train(agent, env, num_episodes=EPISODES, max_steps=MAX_STEPS, seed=seed, verbose=False)
+        spreads = [action_spread(agent)]
+        history = train(agent, env, num_episodes=EPISODES, max_steps=MAX_STEPS, seed=seed, verbose=False,
+                        on_episode_end=lambda episode, reward, info: spreads.append(action_spread(agent)))
         tests = test_agent(agent, env, episodes=5, max_steps=MAX_STEPS, seed=10_000 + seed, verbose=False)
-        results[name, seed] = {"history": history, "test": float(np.mean(tests))}
-        print(f"{name:>18}, seed {seed}: last-10 average {np.mean(history[-10:]):8.1f}, test mean {np.mean(tests):8.1f}")
+        results[name, seed] = {"history": history, "test": float(np.mean(tests)), "spreads": np.array(spreads)}
+        print(f"{name:>34}, seed {seed}: last-10 average {np.mean(history[-10:]):8.1f}, "
+              f"test mean {np.mean(tests):8.1f}, torque spread {spreads[0][0]:.2f} -> {spreads[-1][0]:.2f}")
 
 # %%
-fig, (left, right) = plt.subplots(1, 2, figsize=(13, 4.2))
-for name in VARIANTS:
+fig, (left, right) = plt.subplots(1, 2, figsize=(14, 4.6))
+for i, name in enumerate(VARIANTS):
     curves = np.array([moving_average(results[name, s]["history"], 5) for s in SEEDS])
-    line, = left.plot(curves.mean(axis=0), label=name)
-    left.fill_between(np.arange(curves.shape[1]), curves.min(axis=0), curves.max(axis=0),
-                      color=line.get_color(), alpha=0.15)
+    left.plot(curves.mean(axis=0), color=f"C{i}", label=name)
+    left.fill_between(np.arange(curves.shape[1]), curves.min(axis=0), curves.max(axis=0), color=f"C{i}", alpha=0.12)
 left.set_title(f"Learning curves: mean and min-max over {len(SEEDS)} seed(s)")
 left.set_xlabel("Episode")
 left.set_ylabel("Total Reward (5-episode average)")
-left.legend()
+left.legend(fontsize=8)
 left.grid(alpha=0.3)
 for i, name in enumerate(VARIANTS):
     tests = [results[name, s]["test"] for s in SEEDS]
     right.scatter([i] * len(tests), tests, color=f"C{i}", zorder=3)
     right.bar(i, np.mean(tests), color=f"C{i}", alpha=0.4)
-right.set_xticks(range(len(VARIANTS)), list(VARIANTS), rotation=15)
+right.set_xticks(range(len(VARIANTS)), [name.replace(" + ", " +\n") for name in VARIANTS], rotation=20, fontsize=8)
 right.set_title("Noise-free test return after training (dots: seeds)")
 right.set_ylabel("Mean of 5 test episodes")
 right.grid(alpha=0.3, axis="y")
@@ -297,42 +323,90 @@ def first_episode_above(history, level=-400, window=5):
     return int(hits[0]) if len(hits) else None
 
 
-print(f"{'variant':>18} | test mean per seed | first episode whose 5-episode average beats -400")
+print(f"{'variant':>34} | mean ± std of the seeds | test mean per seed | first episode whose 5-episode average beats -400")
 for name in VARIANTS:
     tests = [round(results[name, s]["test"], 1) for s in SEEDS]
     firsts = [first_episode_above(results[name, s]["history"]) for s in SEEDS]
-    print(f"{name:>18} | {tests} | {firsts}")
+    print(f"{name:>34} | {np.mean(tests):7.1f} ± {np.std(tests):5.1f} | {tests} | {firsts}")
+
+# %% [markdown]
+# ### What the actor does on the 500 probe states
+#
+# A healthy actor gives different torques in different states. One whose spread falls to
+# zero gives one torque everywhere; if that torque sits at the bound, the `tanh` in front of
+# it is saturated and the actor's gradient, which passes through that `tanh`, is close to
+# zero.
+
+# %%
+SPREAD_VARIANTS = [name for name in VARIANTS if name in ("plain DDPG", "layer norm", "paper's output layers",
+                                                          "layer norm + paper's output layers")]
+fig, (left, right) = plt.subplots(1, 2, figsize=(13, 4.2))
+for name in SPREAD_VARIANTS:
+    colour = f"C{list(VARIANTS).index(name)}"
+    for k, seed in enumerate(SEEDS):
+        spreads = results[name, seed]["spreads"]
+        left.plot(spreads[:, 0], color=colour, alpha=0.7, label=name if k == 0 else None)
+        right.plot(100 * spreads[:, 1], color=colour, alpha=0.7, label=name if k == 0 else None)
+left.set_title("Spread of the actor's torques over the probe states (one line per seed)")
+left.set_ylabel("standard deviation of the torque")
+right.set_title("Probe states where the actor pushes to the bound")
+right.set_ylabel("% of states with |torque| > 1.98")
+for ax in (left, right):
+    ax.set_xlabel("Episodes trained (0: untrained)")
+    ax.grid(alpha=0.3)
+left.legend(fontsize=8)
+fig.tight_layout()
+plt.show()
+
+print(f"{'variant':>34} | torque spread untrained -> trained, per seed | % of states at the bound when trained")
+for name in SPREAD_VARIANTS:
+    before_after = [f"{results[name, s]['spreads'][0, 0]:.2f}->{results[name, s]['spreads'][-1, 0]:.2f}" for s in SEEDS]
+    pinned = [f"{100 * results[name, s]['spreads'][-1, 1]:.0f}" for s in SEEDS]
+    print(f"{name:>34} | {', '.join(before_after)} | {', '.join(pinned)}")
 
 # %% [markdown] tags=["solution"]
 # ## What the run shows
 #
-# This run: Pendulum-v1, the tutorial's settings, 50 episodes per run, seeds 0, 1 and 2, one
-# change per variant, on a 2-core CPU machine (the whole notebook took 617 s, about 10
-# minutes, beside a test run; 735 s in an earlier run: the same numbers both times).
-# Three seeds and a short budget: read these as what happened here, not as a ranking of
-# the methods.
+# This run: Pendulum-v1, the tutorial's settings (one gradient step per environment step),
+# 50 episodes per run, seeds 0 to 4, one change per variant, on a 2-core CPU machine (the
+# whole notebook took 1972 s, about 33 minutes; a 20-second check ran beside it). Seeds 0
+# to 2 of the first four variants repeat an earlier run of this notebook to the digit.
+# Five seeds and a short budget: read these as what happened here, not as a ranking.
 #
-# * **Prioritized replay made no visible difference.** Its test means (-105, -122, -150)
-#   sit within a few points of plain DDPG's (-101, -124, -156) on each seed, and its curves
-#   cross the -400 line in the same episodes (21, 13, 15 against 22, 13, 15). Pendulum's
-#   reward is dense and every transition is informative; the paper's gains were on Atari,
-#   where a few rare transitions matter most.
-# * **Parameter noise learned more slowly here.** Two seeds passed -400 at episodes 40 and
-#   21 and the third not within 50 episodes; the test means (-200, -125, -255) are worse
-#   than plain DDPG's on two seeds. A perturbed actor explores consistently within an
-#   episode, which helps on sparse-reward tasks; on Pendulum the plain Gaussian noise was
-#   enough, and the adaptive scale starts from a guess (0.1) it has to adapt away from.
-# * **Layer normalisation did not learn at all within this budget** (test means -1283,
-#   -1287, -1552, no seed near -400). We did not tune anything for it. A later look (outside
-#   this notebook, seed 0) found the actor, not the critic: with layer norm every state's
-#   hidden features have the same statistics, so the untrained actor already chose about
-#   +1.6 to +1.9 for every state, and after 200 updates it chose -2.0 for every state (the
-#   tanh saturated, spread 0.0), after which its gradient vanishes. More budget does not fix
-#   that: 150 episodes on seed 0 (with `update_every=50`) still tested at -1283, and with a
-#   critic lr of 0.01 the first 90 episodes were identical to the lr 0.002 run, reward for
-#   reward, since a constant action does not listen to the critic. The DDPG paper's small last-layer initialisation, U(-3e-3, 3e-3), which
-#   OpenAI Baselines uses with layer norm, let seed 1 learn in 50 episodes (test -126) but
-#   not seed 0: a lead, not yet a fix.
+# * **Plain DDPG learned on all five seeds** (test means -101 to -156, -136.3 +- 20.8),
+#   passing -400 by episode 13 to 22.
+# * **Prioritized replay matched it on four seeds** (within 6 points of plain DDPG's test
+#   on seeds 0 to 3, -400 passed within one episode of it) **and failed on seed 4** (-984.1).
+#   Pendulum's reward is dense and every transition is informative; the paper's gains
+#   were on Atari, where a few rare transitions matter most.
+# * **Parameter noise learned more slowly and less reliably**: -400 passed at episodes
+#   40, 21 and 42 on three seeds, never on two; two seeds tested at -911 and -1534. The
+#   plain Gaussian noise was enough here, and the adaptive scale starts from a guess (0.1)
+#   it has to adapt away from.
+# * **Layer normalisation alone failed on all five seeds** (-1283 to -1552), and the
+#   probe states show why: each of its five actors ends with a torque spread of 0.00,
+#   pushing to the bound in 100% of the 500 states, i.e. the same torque everywhere. In
+#   the spread plot most actors, of every variant, drop to a spread near zero within their
+#   first episodes; plain DDPG's are all back near 1.9 by episode 5 (a bang-bang
+#   controller that pushes to the bound in 70 to 87% of states, in directions that depend
+#   on the state), layer norm's never come back. With `tanh` saturated the actor's
+#   gradient is close to zero, and more budget does not help: a constant action does not
+#   listen to the critic.
+# * **The DDPG paper's output layers, U(-3e-3, 3e-3), rescue layer norm on three seeds
+#   of five.** With them, seeds 0, 1 and 3 learned as fast as plain DDPG (-400 passed at
+#   episode 15, tests -112, -140 and -167); seeds 2 and 4 failed exactly as layer norm
+#   alone (spread 0.00, 100% at the bound). The small initial outputs (spread 0.02 to 0.04
+#   before training, against 0.28 to 1.32 for layer norm with Keras' initialisation) make
+#   the escape possible but do not guarantee it. Alone, without layer norm, the paper's
+#   output layers learned like plain DDPG on four seeds and late on seed 4 (-400 passed at
+#   episode 48, test -992), which escaped the collapse only at episode 40 (the purple
+#   line that jumps in the spread plot).
 #
-# The exercise to take away: an improvement from a paper is a hypothesis for your task, and
-# a comparison on several seeds at equal budget is how to check it.
+# So the earlier conclusion "layer norm does not learn" was a conclusion about layer norm
+# with Keras' default output layer. With the initialisation that OpenAI Baselines paired
+# it with, it learns on most seeds, and what remains is the same failure, now measurable:
+# watch the actor's spread on fixed states, and a run that sits at 0.00 is lost.
+#
+# The exercise to take away: an improvement from a paper is a hypothesis for your task,
+# and a comparison on several seeds at equal budget, with a diagnostic that shows *why* a
+# run fails, is how to check it.
