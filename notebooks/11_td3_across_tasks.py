@@ -230,32 +230,39 @@ for algorithm in ("DDPG", "TD3"):
 # steps, where the zoo reports 207 ± 68 for TD3 and 230 ± 92 for DDPG, is not measured here.
 
 # %% [markdown]
-# On BipedalWalker the DDPG runs predate the evaluation records, so both algorithms are
-# compared on the same footing there: the returns of their (noisy) training episodes,
-# averaged over 10 episodes, one line per seed.
+# On BipedalWalker, the noise-free evaluation returns of both algorithms (5 episodes every
+# 20 training episodes), one line per seed:
 
 # %%
 WALKER = "BipedalWalker-v3"
 figure, ax = plt.subplots(figsize=(7.5, 4))
 for algorithm, color in (("DDPG", "C0"), ("TD3", "C1")):
     for run in runs_of(WALKER, algorithm):
-        rewards = np.asarray(run["train_rewards"])
-        smoothed = np.convolve(rewards, np.ones(10) / 10, mode="valid")
-        ax.plot(np.asarray(run["curve_steps"][9:]) / 1000, smoothed, color=color, alpha=0.8,
+        steps = np.array([e["steps"] for e in run["evaluations"]]) / 1000
+        ax.plot(steps, [e["mean"] for e in run["evaluations"]], color=color, alpha=0.8, marker=".",
                 label=f"{algorithm}" if run["seed"] == 0 else None)
 ax.set_xlabel("environment steps (thousands)")
-ax.set_ylabel("training return (avg of 10 episodes)")
-ax.set_title("BipedalWalker-v3: training episodes, 3 seeds each")
+ax.set_ylabel("evaluation return (5 noise-free episodes)")
+ax.set_title("BipedalWalker-v3: evaluations, 3 seeds each")
 ax.legend()
 ax.grid(alpha=0.3)
 figure.tight_layout()
 plt.show()
+for algorithm in ("DDPG", "TD3"):
+    for run in runs_of(WALKER, algorithm):
+        means = [e["mean"] for e in run["evaluations"]]
+        print(f"{algorithm} seed {run['seed']}: {len(means)} evaluations, from {min(means):7.1f} to {max(means):7.1f}, "
+              f"last {means[-1]:7.1f}")
 
 # %% [markdown]
-# Neither algorithm learns to walk in 150 000 steps: every training curve stays between
-# about -100 and -190 (the task charges -100 for a fall), and no seed of either moves
-# upwards by the end. TD3's seed 1 settles on one behaviour from about 12 000 steps
-# and repeats it: all its evaluations from then on give the same -124.
+# Neither algorithm learns to walk in 150 000 steps: every evaluation of every seed lies
+# between -181 and -71 (the task charges -100 for a fall; a walker that reaches the end
+# scores about 300). DDPG's seeds 0 and 2 end on their best evaluations (-85.2 and -70.7),
+# so they may still have been improving, but their evaluations swing by 50 to 80 from one
+# to the next, too much to call a trend. TD3's seed 1 settles on one behaviour from about
+# 12 000 steps and repeats it: all its 159 evaluations give -123.5 to -123.9. There are
+# so many because its episodes are short: one evaluation every 20 episodes makes about
+# 3 200 training episodes in 150 000 steps, under 50 steps each (it falls almost at once).
 
 # %% [markdown]
 # ## 3. DDPG against TD3 across tasks
