@@ -27,9 +27,9 @@ install-ray: $(RAY_STAMP)
 train: install
 	$(PY) -m ddpg_tf train --env Pendulum-v1 --episodes 200 --seed 0 --out runs/pendulum
 
-## Everything CI runs.
+## Everything CI runs, on two workers (conftest.py keeps each notebook's cells together; -n 0: one process).
 test: install install-ray
-	$(PY) -m pytest
+	$(PY) -m pytest -n 2 --dist loadgroup
 
 ## Re-execute every course notebook in full (real runs) and write the outputs into the .ipynb files.
 notebooks: install

@@ -13,3 +13,19 @@ def pytest_collectstart(collector):
     """TensorFlow's log lines (stderr) and rich HTML differ run to run: compare text only."""
     if getattr(collector, "path", None) is not None and collector.path.suffix == ".ipynb":
         collector.skip_compare += ("text/html", "application/javascript", "stderr")
+
+
+def pytest_collection_modifyitems(config, items):
+    """Under ``pytest -n 2`` (``make test``) a notebook's cells must stay together, in order, on one worker.
+
+    Each exercise and solution is a group of its own; the course notebooks are one group,
+    because notebooks 06 and 08 load the agent that notebook 05 saves. Plain tests are
+    spread one by one. Without ``--dist loadgroup`` the marks do nothing.
+    """
+    import pytest
+
+    for item in items:
+        path = getattr(item, "path", None)
+        if path is not None and path.suffix == ".ipynb":
+            group = "notebooks" if path.parent.name == "notebooks" else f"{path.parent.name}/{path.name}"
+            item.add_marker(pytest.mark.xdist_group(group))
