@@ -67,18 +67,24 @@ def sb3_steps_per_second(episodes: int) -> float:
     return episodes * 200 / (time.perf_counter() - start)
 
 
-def gradient_step_ms(num_updates: int) -> float:
-    """Mean time of one gradient step at batch 64 when ``num_updates`` share a call (1000 steps timed)."""
-    calls = max(1, 1000 // num_updates)
-    agent = DDPGAgent(3, 1, 2.0, seed=0)
+def gradient_step_ms(num_updates: int, steps: int = 1000, repeats: int = 1, jit_compile: bool = True) -> float:
+    """Mean time of one gradient step at batch 64 when ``num_updates`` share a call.
+
+    About ``steps`` steps are timed, ``repeats`` times; the best (least disturbed) is kept.
+    """
+    calls = max(1, steps // num_updates)
+    agent = DDPGAgent(3, 1, 2.0, seed=0, jit_compile=jit_compile)
     rng = np.random.default_rng(0)
     for _ in range(1000):
         agent.buffer.add(rng.normal(size=3), rng.uniform(-2, 2, 1), -1.0, rng.normal(size=3), False)
     agent.learn(num_updates, 64)
-    start = time.perf_counter()
-    for _ in range(calls):
-        agent.learn(num_updates, 64)
-    return (time.perf_counter() - start) / (calls * num_updates) * 1e3
+    best = float("inf")
+    for _ in range(repeats):
+        start = time.perf_counter()
+        for _ in range(calls):
+            agent.learn(num_updates, 64)
+        best = min(best, (time.perf_counter() - start) / (calls * num_updates) * 1e3)
+    return best
 
 
 def bytes_per_transition(transitions: int = 20000) -> tuple[float, float]:

@@ -3,7 +3,7 @@
 These settings are fixed when TensorFlow starts, so each one runs in a fresh Python
 process; the baseline runs first and last, so that drift of a shared machine shows.
 Each process reports a gradient step's time at batch 64 with 1 and with 50 steps per
-call (``benchmarks/speed.py``'s ``gradient_step_ms``).
+call (``benchmarks/speed.py``'s ``gradient_step_ms``, best of three timings of 1500 steps).
 
     python benchmarks/speed_settings.py --json benchmarks/results/speed_settings.json
 """
@@ -28,25 +28,9 @@ threads = {threads!r}
 if threads is not None:
     tf.config.threading.set_intra_op_parallelism_threads(threads)
     tf.config.threading.set_inter_op_parallelism_threads(threads)
-from ddpg_tf import DDPGAgent
-import numpy as np, time
-
-def step_ms(num_updates, jit):
-    calls = max(1, 1500 // num_updates)
-    agent = DDPGAgent(3, 1, 2.0, seed=0, jit_compile=jit)
-    rng = np.random.default_rng(0)
-    for _ in range(1000):
-        agent.buffer.add(rng.normal(size=3), rng.uniform(-2, 2, 1), -1.0, rng.normal(size=3), False)
-    agent.learn(num_updates, 64)
-    best = float("inf")
-    for _ in range(3):
-        start = time.perf_counter()
-        for _ in range(calls):
-            agent.learn(num_updates, 64)
-        best = min(best, (time.perf_counter() - start) / (calls * num_updates) * 1e3)
-    return best
-
-print(json.dumps({{"one_per_call_ms": step_ms(1, {jit!r}), "fifty_per_call_ms": step_ms(50, {jit!r})}}))
+from speed import gradient_step_ms
+timing = {{n: gradient_step_ms(n, steps=1500, repeats=3, jit_compile={jit!r}) for n in (1, 50)}}
+print(json.dumps({{"one_per_call_ms": timing[1], "fifty_per_call_ms": timing[50]}}))
 """
 
 # name: (environment additions, intra/inter-op threads or None, jit_compile)
