@@ -23,6 +23,7 @@ from typing import Any
 import keras
 import numpy as np
 import tensorflow as tf
+from tensorflow.python.eager import record  # is a gradient tape watching? (see _DirectCall)
 
 from ddpg_tf.checks import action_bounds, as_vector, check_env_spaces
 from ddpg_tf.hyperparameters import Hyperparameters
@@ -59,6 +60,29 @@ def _signature_with_hyperparameters(init: Callable[..., None]) -> inspect.Signat
     return inspect.Signature(positional + keywords, return_annotation=None)
 
 
+class _DirectCall:
+    """A traced concrete function, called through TensorFlow's flat entry point when it can be.
+
+    ``ConcreteFunction.__call__`` re-checks its arguments and gathers the captured
+    variables' handles on every call: on the update (56 captured tensors) that is about
+    0.15-0.2 ms of a 2.5-3 ms single-step call here (benchmarks/results/call_overhead.json).
+    The traced signature is fixed, so the checks are done once; inside a gradient tape
+    (which must see the variables being read) it takes the ordinary path.
+    """
+
+    def __init__(self, concrete: Any) -> None:
+        self.concrete = concrete
+        self._atomic = getattr(concrete, "_inference_function", None)
+        captures = getattr(concrete, "_captured_inputs", None)
+        # Only plain captured tensors can be cached; a deferred capture is re-read per call.
+        self._captures = None if captures is None or any(callable(c) for c in captures) else list(concrete.captured_inputs)
+
+    def __call__(self, *args: tf.Tensor) -> Any:
+        if self._atomic is None or self._captures is None or record.could_possibly_record():
+            return self.concrete(*args)
+        return self._atomic.call_preflattened([*args, *self._captures])
+
+
 class CompiledFunctions:
     """The agent's compiled TensorFlow functions, from an explicit table, each traced on first use.
 
@@ -77,7 +101,8 @@ class CompiledFunctions:
             if name not in self.table:
                 raise KeyError(f"no compiled function {name!r}; the table has {sorted(self.table)}")
             function, specs = self.table[name]
-            self._traced[name] = tf.function(function, jit_compile=self.jit_compile).get_concrete_function(*specs)
+            concrete = tf.function(function, jit_compile=self.jit_compile).get_concrete_function(*specs)
+            self._traced[name] = _DirectCall(concrete)
         return self._traced[name]
 
 
@@ -176,6 +201,8 @@ class DDPGAgent:
         table = {
             "policy": (self.actor.call, [states]),
             "learn": (self._learn_steps_graph, [batches, rates]),
+            # the tutorial's rhythm: one update, then the updated actor's action at the next state
+            "learn_and_act": (self._learn_and_act_graph, [batches, rates, states]),
             # prioritized replay: importance weights in, TD errors out
             "learn_weighted": (self._learn_weighted_steps_graph, [batches, rates, weights]),
         }
@@ -272,19 +299,59 @@ class DDPGAgent:
         """
         if self.buffer.size() < batch_size:
             return None
-        rates = tf.constant(np.array([self.gamma, self.tau], dtype=np.float32))
         batches = self.buffer.sample_for_update(num_updates, batch_size)
         if batches.weights is None:
-            critic_loss, actor_loss = self._compiled["learn"](tf.constant(batches.rows), rates)
+            critic_loss, actor_loss = self._compiled["learn"](tf.constant(batches.rows), self._rates())
         else:  # the buffer weights the update and wants the TD errors back
             learn = self._compiled["learn_weighted"]
-            critic_loss, actor_loss, td_errors = learn(tf.constant(batches.rows), rates, tf.constant(batches.weights))
+            critic_loss, actor_loss, td_errors = learn(tf.constant(batches.rows), self._rates(),
+                                                       tf.constant(batches.weights))  # fmt: skip
             self.buffer.update_priorities(batches.indices, td_errors.numpy())
-        actor_loss = float(actor_loss)
-        if np.isnan(actor_loss):  # a delayed actor (TD3) that did not move in this call: report its last loss
-            actor_loss = self._last_actor_loss
-        self._last_actor_loss = actor_loss
-        return float(critic_loss), actor_loss
+        return self._losses(critic_loss, actor_loss)
+
+    def learn_and_act(self, next_state: Any, batch_size: int = 64) -> tuple[tuple[float, float] | None, np.ndarray]:
+        """``update(batch_size)``, then the updated actor's noise-free action at ``next_state``, in one call.
+
+        The tutorial's loop asks for an action right after every update; doing both in
+        one compiled call saves one TensorFlow call per environment step (about 0.4 ms
+        here, benchmarks/results/speed.json). ``explore(action)`` then adds the noise
+        ``get_action`` would have added, so a loop that uses it draws the same noise.
+        Before the buffer holds a batch there is no update: the action comes alone.
+        Prioritized replay and parameter noise take the two separate calls.
+
+        :return: ``(losses or None, action)`` with the action of shape ``(action_dim,)``, not clipped.
+        """
+        state = as_vector(next_state, self.state_dim, "next_state")[None]
+        if self.buffer.size() < batch_size:
+            return None, self._compiled["policy"](tf.constant(state)).numpy()[0]
+        if self.config.prioritized_replay or self.perturbed_actor is not None:
+            return self.learn(1, batch_size), self._compiled["policy"](tf.constant(state)).numpy()[0]
+        rows = tf.constant(self.buffer.sample_for_update(1, batch_size).rows)
+        critic_loss, actor_loss, action = self._compiled["learn_and_act"](rows, self._rates(), tf.constant(state))
+        return self._losses(critic_loss, actor_loss), action.numpy()[0]
+
+    def explore(self, action: np.ndarray) -> np.ndarray:
+        """The exploring action ``get_action(state)`` returns, from the actor's action at that state.
+
+        Only for action noise: with parameter noise the perturbed actor explores (use ``get_action``).
+        """
+        if self.perturbed_actor is not None:
+            raise ValueError("explore() adds action noise; with noise_type='parameter' use get_action(state)")
+        return self._finish_action(np.asarray(action, dtype=np.float32), add_noise=True)
+
+    def _rates(self) -> tf.Tensor:
+        """``[gamma, tau]`` as the compiled update takes them, rebuilt only when either was changed."""
+        key = (self.gamma, self.tau)
+        if getattr(self, "_rates_key", None) != key:
+            self._rates_key, self._rates_tensor = key, tf.constant(np.array(key, dtype=np.float32))
+        return self._rates_tensor
+
+    def _losses(self, critic_loss: tf.Tensor, actor_loss: tf.Tensor) -> tuple[float, float]:
+        actor = float(actor_loss)
+        if np.isnan(actor):  # a delayed actor (TD3) that did not move in this call: report its last loss
+            actor = self._last_actor_loss
+        self._last_actor_loss = actor
+        return float(critic_loss), actor
 
     def target_actions(self, next_states: Any) -> tf.Tensor:
         """The action the target uses at ``s'``: ``mu'(s')``, with TD3's smoothing noise if it is on.
@@ -377,6 +444,10 @@ class DDPGAgent:
         if self.config.policy_delay == 1:
             return critic_total / steps, actor_total / steps
         return critic_total / steps, actor_total / actor_steps  # NaN when the actor never moved
+
+    def _learn_and_act_graph(self, batches, rates, next_states):
+        critic_loss, actor_loss = self._learn_steps_graph(batches, rates)
+        return critic_loss, actor_loss, self.actor.call(next_states)  # read after the update's writes
 
     def _learn_weighted_steps_graph(self, batches, rates, weights):
         # A twin of the loop above rather than one loop with options: TD-error

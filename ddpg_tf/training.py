@@ -274,19 +274,24 @@ def train(
     # goes through a numpy snapshot of it (about 20x cheaper than a TensorFlow call),
     # dropped whenever the weights may have changed.
     snapshot = None
+    # The tutorial's rhythm asks for an action right after each update: learn_and_act does
+    # both in one TensorFlow call, unless a subclass changed how the agent acts or learns.
+    fused = update_every == 1 and _acts_and_learns_as_ddpg_agent(agent)
+    prepared = None  # the updated actor's action at the state the loop goes on from
     interrupted = False
     try:
         for episode in range(len(rewards_history), num_episodes):
             if max_total_steps is not None and total_steps >= max_total_steps:
                 break
             state, _ = env.reset(seed=seed if episode == 0 else None)
+            prepared = None  # it was for the state the last episode ended in
             episode_reward = 0.0
             losses: tuple[float, float] | None = None
             for _ in range(max_steps):
                 if total_steps < warmup_steps:
                     action = np.asarray(env.action_space.sample(), dtype=np.float32)
                 elif update_every == 1:
-                    action = agent.get_action(state)
+                    action = agent.get_action(state) if prepared is None else agent.explore(prepared)
                 else:
                     snapshot = snapshot or agent.policy_snapshot()
                     action = snapshot(state)
@@ -294,7 +299,12 @@ def train(
                 reward = as_finite_scalar(reward, "reward from env.step")
                 agent.buffer.add(state, action, reward, next_state, terminated)
                 total_steps += 1
-                if total_steps % update_every == 0:
+                prepared = None
+                if fused:
+                    learned, prepared = agent.learn_and_act(next_state, batch_size)
+                    if learned is not None:
+                        losses = learned
+                elif total_steps % update_every == 0:
                     learned = agent.learn(update_every, batch_size)
                     if learned is not None:
                         losses, snapshot = learned, None
@@ -317,6 +327,21 @@ def train(
         for callback in everyone:
             callback.on_train_end(interrupted)
     return History(rewards_history, evaluation.records if evaluation is not None else ())
+
+
+def _acts_and_learns_as_ddpg_agent(agent: DDPGAgent) -> bool:
+    """Whether ``learn_and_act`` and ``explore`` do exactly what ``learn`` then ``get_action`` would.
+
+    Not with parameter noise (its perturbed actor acts) nor prioritized replay (no
+    fused call), nor when a subclass or the instance replaced one of the methods.
+    """
+    if agent.perturbed_actor is not None or agent.config.prioritized_replay:
+        return False
+    kind = type(agent)
+    same = all(getattr(kind, name) is getattr(DDPGAgent, name) for name in ("learn", "get_action", "update"))
+    return same and isinstance(agent, DDPGAgent) and not any(
+        name in vars(agent) for name in ("learn", "get_action", "learn_and_act", "explore")
+    )
 
 
 class EpisodeLogger(Callback):
