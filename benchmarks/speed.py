@@ -6,7 +6,12 @@ reference measured in the same run. Each measurement starts after a warm-up
 steps, the ones that make up a 200-episode run.
 
     python benchmarks/speed.py            # about 3 minutes on 2 cores
-    python benchmarks/speed.py --json benchmarks/results/speed.json
+    python benchmarks/speed.py --sb3 --time-to-learn --scaling --json benchmarks/results/speed.json
+
+``--sb3`` adds Stable-Baselines3's DDPG (``pip install -r benchmarks/requirements-sb3.txt``),
+``--time-to-learn`` the seconds until each learns Pendulum (each run in a fresh process,
+compilation included), ``--scaling`` the rates for bigger batches and other networks with
+the floor their arithmetic sets.
 """
 
 from __future__ import annotations
@@ -15,11 +20,13 @@ import argparse
 import json
 import os
 import platform
+import subprocess
 import sys
 import time
 import tracemalloc
 from collections import deque
 from pathlib import Path
+from typing import Any
 
 os.environ.setdefault("TF_CPP_MIN_LOG_LEVEL", "2")
 
@@ -29,9 +36,11 @@ import tensorflow as tf  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+from step_breakdown import arithmetic, matmul_rate  # noqa: E402
 from tutorial_reference import ReferenceAgent, reference_train  # noqa: E402
 
 from ddpg_tf import DDPGAgent, ReplayBuffer, train  # noqa: E402
+from ddpg_tf.training import Callback  # noqa: E402
 
 
 def reference_steps_per_second(episodes: int) -> float:
@@ -43,28 +52,139 @@ def reference_steps_per_second(episodes: int) -> float:
     return len(history) * 200 / (time.perf_counter() - start)
 
 
-def ddpg_tf_steps_per_second(episodes: int, update_every: int) -> float:
+def ddpg_tf_steps_per_second(episodes: int, update_every: int, hidden_units: tuple[int, ...] = (400, 300),
+                             batch_size: int = 64) -> float:
     env = gym.make("Pendulum-v1")
-    agent = DDPGAgent.from_env(env, seed=0)
-    train(agent, env, 1, seed=0, update_every=update_every, verbose=False)  # warm-up and compile
+    agent = DDPGAgent.from_env(env, seed=0, hidden_units=hidden_units)
+    # warm-up and compilation: until the buffer holds a batch and the updates have begun
+    train(agent, env, warmup_episodes(batch_size), seed=0, update_every=update_every, batch_size=batch_size,
+          verbose=False)  # fmt: skip
     start = time.perf_counter()
-    history = train(agent, env, episodes, update_every=update_every, verbose=False)
+    history = train(agent, env, episodes, update_every=update_every, batch_size=batch_size, verbose=False)
     return len(history) * 200 / (time.perf_counter() - start)
 
 
-def sb3_steps_per_second(episodes: int) -> float:
-    """Stable-Baselines3's DDPG (PyTorch) with the tutorial's settings; needs requirements-sb3.txt."""
+def warmup_episodes(batch_size: int) -> int:
+    """Untimed Pendulum episodes (200 steps) after which a buffer holds a batch and updates have run."""
+    return batch_size // 200 + 1
+
+
+def sb3_model(seed: int = 0, hidden_units: tuple[int, ...] = (400, 300), batch_size: int = 64) -> Any:
+    """Stable-Baselines3's DDPG (PyTorch) with the tutorial's settings; needs requirements-sb3.txt.
+
+    One learning rate for both networks (SB3 has one; the tutorial's actor uses 1e-3),
+    updates from the 64th step on, one gradient step per environment step, as ours.
+    """
     from stable_baselines3 import DDPG
     from stable_baselines3.common.noise import NormalActionNoise
 
-    model = DDPG("MlpPolicy", gym.make("Pendulum-v1"), learning_rate=1e-3, buffer_size=100000,
-                 learning_starts=64, batch_size=64, tau=0.005, gamma=0.99, train_freq=1, gradient_steps=1,
-                 action_noise=NormalActionNoise(np.zeros(1), 0.2 * np.ones(1)),
-                 policy_kwargs={"net_arch": [400, 300]}, seed=0, device="cpu")  # fmt: skip
-    model.learn(200)  # warm-up, as for the others
+    return DDPG("MlpPolicy", gym.make("Pendulum-v1"), learning_rate=1e-3, buffer_size=100000,
+                learning_starts=64, batch_size=batch_size, tau=0.005, gamma=0.99, train_freq=1, gradient_steps=1,
+                action_noise=NormalActionNoise(np.zeros(1), 0.2 * np.ones(1)),
+                policy_kwargs={"net_arch": list(hidden_units)}, seed=seed, device="cpu")  # fmt: skip
+
+
+def sb3_steps_per_second(episodes: int, hidden_units: tuple[int, ...] = (400, 300), batch_size: int = 64) -> float:
+    model = sb3_model(0, hidden_units, batch_size)
+    model.learn(warmup_episodes(batch_size) * 200)  # warm-up, as for the others
     start = time.perf_counter()
     model.learn(episodes * 200, reset_num_timesteps=False)
     return episodes * 200 / (time.perf_counter() - start)
+
+
+class _Learned(Exception):
+    """Raised by ``StopWhenLearned`` to end a run early."""
+
+
+class StopWhenLearned(Callback):
+    """Ends ``train`` once the average return of the last ``window`` episodes reaches ``threshold``."""
+
+    def __init__(self, start: float, threshold: float, window: int) -> None:
+        self.start, self.threshold, self.window = start, threshold, window
+        self.seconds: float | None = None
+        self.episodes: int | None = None
+
+    def on_episode_end(self, episode: int, reward: float, info: dict[str, Any]) -> None:
+        rewards = info["rewards"]
+        if len(rewards) >= self.window and np.mean(rewards[-self.window:]) >= self.threshold:
+            self.seconds, self.episodes = time.perf_counter() - self.start, len(rewards)
+            raise _Learned
+
+
+def seconds_to_learn(learner: str, seed: int, threshold: float = -200.0, window: int = 10,
+                     max_episodes: int = 150) -> dict[str, Any]:
+    """Seconds from building the agent (compilation included) until the ``window``-episode average
+    training return first reaches ``threshold`` on Pendulum; ``None`` if not within ``max_episodes``."""
+    start = time.perf_counter()
+    if learner == "sb3":
+        from stable_baselines3.common.callbacks import BaseCallback
+
+        returns: list[float] = []
+        result: dict[str, Any] = {"seconds": None, "episodes": None}
+
+        class Stop(BaseCallback):
+            def _on_step(self) -> bool:
+                for info in self.locals["infos"]:
+                    if "episode" in info:  # SB3's Monitor wrapper reports each finished episode
+                        returns.append(float(info["episode"]["r"]))
+                        if len(returns) >= window and np.mean(returns[-window:]) >= threshold:
+                            result.update(seconds=time.perf_counter() - start, episodes=len(returns))
+                            return False
+                return True
+
+        sb3_model(seed).learn(max_episodes * 200, callback=Stop())
+        return result
+    update_every = {"ddpg_tf": 1, "ddpg_tf_update_every_50": 50}[learner]
+    env = gym.make("Pendulum-v1")
+    stop = StopWhenLearned(start, threshold, window)
+    try:
+        train(DDPGAgent.from_env(env, seed=seed), env, max_episodes, seed=seed, update_every=update_every,
+              verbose=False, callbacks=[stop])  # fmt: skip
+    except _Learned:
+        pass
+    return {"seconds": stop.seconds, "episodes": stop.episodes}
+
+
+def time_to_learn_table(learners: list[str], seeds: list[int]) -> dict[str, list[dict[str, Any]]]:
+    """``seconds_to_learn`` for each learner and seed, each in a fresh process (so each pays its compilation)."""
+    table: dict[str, list[dict[str, Any]]] = {}
+    for learner in learners:
+        table[learner] = []
+        for seed in seeds:
+            output = subprocess.run([sys.executable, __file__, "--one-time-to-learn", learner, str(seed)],
+                                    check=True, capture_output=True, text=True).stdout  # fmt: skip
+            table[learner].append({"seed": seed, **json.loads(output.strip().splitlines()[-1])})
+            row = table[learner][-1]
+            shown = "not within 150 episodes" if row["seconds"] is None else \
+                f"{row['seconds']:6.1f} s ({row['episodes']} episodes)"
+            print(f"  time to learn, {learner:24s} seed {seed}: {shown}", flush=True)
+    return table
+
+
+def scaling_table(episodes: int, with_sb3: bool) -> list[dict[str, Any]]:
+    """Env steps/s at the tutorial's rhythm for bigger batches and another network, with each one's floor.
+
+    The floor is the dense layers' arithmetic of one gradient step at the rate XLA reaches
+    on that step's largest matrix product here, measured just before: no update can be
+    faster than that on these cores (acting and the environment come on top).
+    """
+    rows = []
+    for hidden in ((400, 300), (256, 256)):
+        for batch in (64, 256, 1024):
+            flops = sum(arithmetic(batch, 3, 1, hidden).values())
+            rate = matmul_rate(batch, hidden[0], hidden[1], steps=50, repeats=3)
+            row = {"hidden_units": list(hidden), "batch_size": batch, "mflop_per_step": flops / 1e6,
+                   "matmul_gflops": rate / 1e9, "floor_steps_per_s": rate / flops,
+                   "ddpg_tf_steps_per_s": ddpg_tf_steps_per_second(episodes, 1, hidden, batch)}  # fmt: skip
+            if with_sb3:
+                row["sb3_steps_per_s"] = sb3_steps_per_second(episodes, hidden, batch)
+            rows.append(row)
+            sb3 = f", SB3 {row['sb3_steps_per_s']:6.1f} ({row['ddpg_tf_steps_per_s'] / row['sb3_steps_per_s']:.2f}x)" \
+                if with_sb3 else ""
+            print(f"  {hidden[0]}-{hidden[1]}, batch {batch:4d}: {flops / 1e6:6.0f} MFLOP/step, floor "
+                  f"{row['floor_steps_per_s']:6.1f} steps/s; ddpg_tf {row['ddpg_tf_steps_per_s']:6.1f}{sb3}",
+                  flush=True)  # fmt: skip
+    return rows
 
 
 def gradient_step_ms(num_updates: int, steps: int = 1000, repeats: int = 1, jit_compile: bool = True) -> float:
@@ -84,6 +204,23 @@ def gradient_step_ms(num_updates: int, steps: int = 1000, repeats: int = 1, jit_
         for _ in range(calls):
             agent.learn(num_updates, 64)
         best = min(best, (time.perf_counter() - start) / (calls * num_updates) * 1e3)
+    return best
+
+
+def learn_and_act_call_ms(calls: int = 1000, repeats: int = 1) -> float:
+    """Mean time of one ``learn_and_act`` call (the default rhythm's one call per env step) at batch 64."""
+    agent = DDPGAgent(3, 1, 2.0, seed=0)
+    rng = np.random.default_rng(0)
+    for _ in range(1000):
+        agent.buffer.add(rng.normal(size=3), rng.uniform(-2, 2, 1), -1.0, rng.normal(size=3), False)
+    state = np.zeros(3, np.float32)
+    agent.learn_and_act(state, 64)
+    best = float("inf")
+    for _ in range(repeats):
+        start = time.perf_counter()
+        for _ in range(calls):
+            agent.learn_and_act(state, 64)
+        best = min(best, (time.perf_counter() - start) / calls * 1e3)
     return best
 
 
@@ -120,7 +257,14 @@ def main() -> None:
     parser.add_argument("--episodes", type=int, default=10, help="timed episodes of each ddpg_tf setting")
     parser.add_argument("--json", type=Path, help="also write the results to this file")
     parser.add_argument("--sb3", action="store_true", help="also time Stable-Baselines3's DDPG (optional extra)")
+    parser.add_argument("--time-to-learn", action="store_true", help="seconds until Pendulum is learned, seeds 0-2")
+    parser.add_argument("--scaling", action="store_true", help="batch 64/256/1024 and 400-300/256-256 networks")
+    parser.add_argument("--one-time-to-learn", nargs=2, metavar=("LEARNER", "SEED"), help=argparse.SUPPRESS)
     args = parser.parse_args()
+    if args.one_time_to_learn:  # a child process of --time-to-learn
+        learner, seed = args.one_time_to_learn
+        print(json.dumps(seconds_to_learn(learner, int(seed))))
+        return
 
     print(f"machine: {platform.machine()}, {os.cpu_count()} cores, TensorFlow {tf.__version__}", flush=True)
     reference = reference_steps_per_second(args.reference_episodes)
@@ -139,6 +283,21 @@ def main() -> None:
         ms = gradient_step_ms(n)
         results[f"gradient_step_ms_{n}_per_call"] = ms
         print(f"one gradient step at batch 64, {n:2d} per call: {ms:.2f} ms", flush=True)
+    ms = learn_and_act_call_ms()
+    results["learn_and_act_call_ms"] = ms
+    print(f"one learn_and_act call (a gradient step and the next action): {ms:.2f} ms", flush=True)
+    if args.sb3:
+        sb3 = results["sb3_steps_per_s"]
+        for n, times, most_ms in ((1, 2, 2.2), (50, 3, 1.4)):
+            ratio, ms = results[f"update_every_{n}_steps_per_s"] / sb3, results[f"gradient_step_ms_{n}_per_call"]
+            results[f"update_every_{n}_vs_sb3"] = ratio
+            print(f"target, {n:2d} step(s) per call: >= {times}x SB3 and <= {most_ms} ms per step: {ratio:.2f}x, "
+                  f"{ms:.2f} ms -> {'met' if ratio >= times and ms <= most_ms else 'NOT met'}", flush=True)
+    if args.time_to_learn:
+        learners = ["ddpg_tf", "ddpg_tf_update_every_50"] + (["sb3"] if args.sb3 else [])
+        results["time_to_learn"] = time_to_learn_table(learners, [0, 1, 2])
+    if args.scaling:
+        results["scaling"] = scaling_table(max(2, args.episodes // 5), args.sb3)
     deque_bytes, ring_bytes = bytes_per_transition()
     results.update(deque_bytes_per_transition=deque_bytes, ring_bytes_per_transition=ring_bytes)
     print(f"memory per Pendulum transition: deque of tuples {deque_bytes:.0f} B, "

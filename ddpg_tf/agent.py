@@ -75,7 +75,8 @@ class _DirectCall:
         self._atomic = getattr(concrete, "_inference_function", None)
         captures = getattr(concrete, "_captured_inputs", None)
         # Only plain captured tensors can be cached; a deferred capture is re-read per call.
-        self._captures = None if captures is None or any(callable(c) for c in captures) else list(concrete.captured_inputs)
+        plain = captures is not None and not any(callable(c) for c in captures)
+        self._captures = list(concrete.captured_inputs) if plain else None
 
     def __call__(self, *args: tf.Tensor) -> Any:
         if self._atomic is None or self._captures is None or record.could_possibly_record():
