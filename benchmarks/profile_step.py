@@ -16,7 +16,9 @@ time is split into
 
 The profiler slows every call down (about 30% here), so the shares matter, not the times.
 
-    python benchmarks/profile_step.py --json benchmarks/results/profile_step.json
+    python benchmarks/profile_step.py --label after --json benchmarks/results/profile_step.json
+    # the same measurement of an older checkout of the package, into the same file:
+    python benchmarks/profile_step.py --package-root ../old-checkout --label before --json ...
 """
 
 from __future__ import annotations
@@ -34,13 +36,21 @@ from collections.abc import Callable
 from pathlib import Path
 
 os.environ.setdefault("TF_CPP_MIN_LOG_LEVEL", "2")
-os.environ["XLA_FLAGS"] = (os.environ.get("XLA_FLAGS", "") + " --xla_cpu_enable_xprof_traceme=true").strip()
+TRACE_FLAG = "--xla_cpu_enable_xprof_traceme=true"  # XLA's per-operation trace events, read at first compile
 
 import numpy as np  # noqa: E402
 import tensorflow as tf  # noqa: E402
 from tensorflow.python.profiler.internal import _pywrap_profiler_plugin  # noqa: E402
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+def _package_root() -> str:
+    """``--package-root`` (read before ``ddpg_tf`` is imported), else this checkout."""
+    if "--package-root" in sys.argv:
+        return str(Path(sys.argv[sys.argv.index("--package-root") + 1]).resolve())
+    return str(Path(__file__).resolve().parent.parent)
+
+
+sys.path.insert(0, _package_root())
 from ddpg_tf import DDPGAgent  # noqa: E402
 
 PROGRAM = "CpuExecutable::ExecuteAsyncOnStream"
@@ -120,8 +130,11 @@ def filled_agent(seed: int = 0) -> DDPGAgent:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--calls", type=int, default=200, help="profiled single-step calls (a tenth as many of 50)")
-    parser.add_argument("--json", type=Path, help="also write the results to this file")
+    parser.add_argument("--json", type=Path, help="also write the results to this file, under --label")
+    parser.add_argument("--label", default="this checkout", help="key of this run's results in the --json file")
+    parser.add_argument("--package-root", help="profile the ddpg_tf package of this folder instead")
     args = parser.parse_args()
+    os.environ["XLA_FLAGS"] = f"{os.environ.get('XLA_FLAGS', '')} {TRACE_FLAG}".strip()
 
     agent = filled_agent()
     state = np.zeros(3, np.float32)
@@ -145,8 +158,10 @@ def main() -> None:
             print(f"    {ms:7.3f} ms  {kind}")
     if args.json:
         args.json.parent.mkdir(parents=True, exist_ok=True)
-        results["machine"] = f"{platform.machine()}, {os.cpu_count()} cores, TensorFlow {tf.__version__}"
-        args.json.write_text(json.dumps(results, indent=2) + "\n")
+        stored = json.loads(args.json.read_text()) if args.json.exists() else {}
+        stored["machine"] = f"{platform.machine()}, {os.cpu_count()} cores, TensorFlow {tf.__version__}"
+        stored[args.label] = results
+        args.json.write_text(json.dumps(stored, indent=2) + "\n")
 
 
 if __name__ == "__main__":

@@ -25,6 +25,7 @@ import sys
 import time
 import tracemalloc
 from collections import deque
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -52,16 +53,47 @@ def reference_steps_per_second(episodes: int) -> float:
     return len(history) * 200 / (time.perf_counter() - start)
 
 
-def ddpg_tf_steps_per_second(episodes: int, update_every: int, hidden_units: tuple[int, ...] = (400, 300),
-                             batch_size: int = 64) -> float:
-    env = gym.make("Pendulum-v1")
-    agent = DDPGAgent.from_env(env, seed=0, hidden_units=hidden_units)
-    # warm-up and compilation: until the buffer holds a batch and the updates have begun
-    train(agent, env, warmup_episodes(batch_size), seed=0, update_every=update_every, batch_size=batch_size,
-          verbose=False)  # fmt: skip
-    start = time.perf_counter()
-    history = train(agent, env, episodes, update_every=update_every, batch_size=batch_size, verbose=False)
-    return len(history) * 200 / (time.perf_counter() - start)
+class DDPGTFRun:
+    """A warmed-up ``ddpg_tf`` training run on Pendulum, timed a few episodes at a time."""
+
+    def __init__(self, update_every: int = 1, hidden_units: tuple[int, ...] = (400, 300), batch_size: int = 64):
+        self.env = gym.make("Pendulum-v1")
+        self.agent = DDPGAgent.from_env(self.env, seed=0, hidden_units=hidden_units)
+        self.update_every, self.batch_size = update_every, batch_size
+        # warm-up and compilation: until the buffer holds a batch and the updates have begun
+        train(self.agent, self.env, warmup_episodes(batch_size), seed=0, update_every=update_every,
+              batch_size=batch_size, verbose=False)  # fmt: skip
+
+    def steps_per_second(self, episodes: int) -> float:
+        start = time.perf_counter()
+        history = train(self.agent, self.env, episodes, update_every=self.update_every, batch_size=self.batch_size,
+                        verbose=False)  # fmt: skip
+        return len(history) * 200 / (time.perf_counter() - start)
+
+
+class SB3Run:
+    """Stable-Baselines3's DDPG on Pendulum, warmed up the same way, timed a few episodes at a time."""
+
+    def __init__(self, hidden_units: tuple[int, ...] = (400, 300), batch_size: int = 64) -> None:
+        self.model = sb3_model(0, hidden_units, batch_size)
+        self.model.learn(warmup_episodes(batch_size) * 200)
+
+    def steps_per_second(self, episodes: int) -> float:
+        start = time.perf_counter()
+        self.model.learn(episodes * 200, reset_num_timesteps=False)
+        return episodes * 200 / (time.perf_counter() - start)
+
+
+def interleaved(measurements: dict[str, Callable[[], float]], rounds: int, best: Callable = max) -> dict[str, Any]:
+    """Each measurement once per round, in turn, so that the machine's drift falls on all of them alike.
+
+    ``best`` picks the least disturbed round (``max`` for rates, ``min`` for times).
+    """
+    samples: dict[str, list[float]] = {name: [] for name in measurements}
+    for _ in range(rounds):
+        for name, measure in measurements.items():
+            samples[name].append(measure())
+    return {name: {"best": best(values), "rounds": values} for name, values in samples.items()}
 
 
 def warmup_episodes(batch_size: int) -> int:
@@ -82,14 +114,6 @@ def sb3_model(seed: int = 0, hidden_units: tuple[int, ...] = (400, 300), batch_s
                 learning_starts=64, batch_size=batch_size, tau=0.005, gamma=0.99, train_freq=1, gradient_steps=1,
                 action_noise=NormalActionNoise(np.zeros(1), 0.2 * np.ones(1)),
                 policy_kwargs={"net_arch": list(hidden_units)}, seed=seed, device="cpu")  # fmt: skip
-
-
-def sb3_steps_per_second(episodes: int, hidden_units: tuple[int, ...] = (400, 300), batch_size: int = 64) -> float:
-    model = sb3_model(0, hidden_units, batch_size)
-    model.learn(warmup_episodes(batch_size) * 200)  # warm-up, as for the others
-    start = time.perf_counter()
-    model.learn(episodes * 200, reset_num_timesteps=False)
-    return episodes * 200 / (time.perf_counter() - start)
 
 
 class _Learned(Exception):
@@ -161,7 +185,7 @@ def time_to_learn_table(learners: list[str], seeds: list[int]) -> dict[str, list
     return table
 
 
-def scaling_table(episodes: int, with_sb3: bool) -> list[dict[str, Any]]:
+def scaling_table(episodes: int, rounds: int, with_sb3: bool) -> list[dict[str, Any]]:
     """Env steps/s at the tutorial's rhythm for bigger batches and another network, with each one's floor.
 
     The floor is the dense layers' arithmetic of one gradient step at the rate XLA reaches
@@ -173,18 +197,48 @@ def scaling_table(episodes: int, with_sb3: bool) -> list[dict[str, Any]]:
         for batch in (64, 256, 1024):
             flops = sum(arithmetic(batch, 3, 1, hidden).values())
             rate = matmul_rate(batch, hidden[0], hidden[1], steps=50, repeats=3)
+            runs = {"ddpg_tf": DDPGTFRun(1, hidden, batch).steps_per_second}
+            if with_sb3:
+                runs["sb3"] = SB3Run(hidden, batch).steps_per_second
+            timed = interleaved({name: (lambda run=run: run(episodes)) for name, run in runs.items()}, rounds)
             row = {"hidden_units": list(hidden), "batch_size": batch, "mflop_per_step": flops / 1e6,
                    "matmul_gflops": rate / 1e9, "floor_steps_per_s": rate / flops,
-                   "ddpg_tf_steps_per_s": ddpg_tf_steps_per_second(episodes, 1, hidden, batch)}  # fmt: skip
-            if with_sb3:
-                row["sb3_steps_per_s"] = sb3_steps_per_second(episodes, hidden, batch)
+                   **{f"{name}_steps_per_s": timed[name]["best"] for name in runs},
+                   "rounds": {name: timed[name]["rounds"] for name in runs}}  # fmt: skip
             rows.append(row)
-            sb3 = f", SB3 {row['sb3_steps_per_s']:6.1f} ({row['ddpg_tf_steps_per_s'] / row['sb3_steps_per_s']:.2f}x)" \
-                if with_sb3 else ""
+            ours = row["ddpg_tf_steps_per_s"]
+            sb3 = f", SB3 {row['sb3_steps_per_s']:6.1f} ({ours / row['sb3_steps_per_s']:.2f}x)" if with_sb3 else ""
             print(f"  {hidden[0]}-{hidden[1]}, batch {batch:4d}: {flops / 1e6:6.0f} MFLOP/step, floor "
-                  f"{row['floor_steps_per_s']:6.1f} steps/s; ddpg_tf {row['ddpg_tf_steps_per_s']:6.1f}{sb3}",
-                  flush=True)  # fmt: skip
+                  f"{row['floor_steps_per_s']:6.1f} steps/s; ddpg_tf {ours:6.1f} "
+                  f"({ours / row['floor_steps_per_s']:.0%} of the floor){sb3}", flush=True)  # fmt: skip
     return rows
+
+
+class GradientSteps:
+    """An agent with a filled buffer whose compiled calls are timed, at batch 64."""
+
+    def __init__(self, jit_compile: bool = True) -> None:
+        self.agent = DDPGAgent(3, 1, 2.0, seed=0, jit_compile=jit_compile)
+        rng = np.random.default_rng(0)
+        for _ in range(1000):
+            self.agent.buffer.add(rng.normal(size=3), rng.uniform(-2, 2, 1), -1.0, rng.normal(size=3), False)
+        self.state = np.zeros(3, np.float32)
+        self.agent.learn(1, 64), self.agent.learn(50, 64), self.agent.learn_and_act(self.state, 64)  # compile
+
+    def step_ms(self, num_updates: int, steps: int = 1000) -> float:
+        """Mean time of one gradient step when ``num_updates`` share a ``learn`` call."""
+        calls = max(1, steps // num_updates)
+        start = time.perf_counter()
+        for _ in range(calls):
+            self.agent.learn(num_updates, 64)
+        return (time.perf_counter() - start) / (calls * num_updates) * 1e3
+
+    def learn_and_act_ms(self, calls: int = 1000) -> float:
+        """Mean time of one ``learn_and_act`` call: the default rhythm's one call per env step."""
+        start = time.perf_counter()
+        for _ in range(calls):
+            self.agent.learn_and_act(self.state, 64)
+        return (time.perf_counter() - start) / calls * 1e3
 
 
 def gradient_step_ms(num_updates: int, steps: int = 1000, repeats: int = 1, jit_compile: bool = True) -> float:
@@ -192,36 +246,8 @@ def gradient_step_ms(num_updates: int, steps: int = 1000, repeats: int = 1, jit_
 
     About ``steps`` steps are timed, ``repeats`` times; the best (least disturbed) is kept.
     """
-    calls = max(1, steps // num_updates)
-    agent = DDPGAgent(3, 1, 2.0, seed=0, jit_compile=jit_compile)
-    rng = np.random.default_rng(0)
-    for _ in range(1000):
-        agent.buffer.add(rng.normal(size=3), rng.uniform(-2, 2, 1), -1.0, rng.normal(size=3), False)
-    agent.learn(num_updates, 64)
-    best = float("inf")
-    for _ in range(repeats):
-        start = time.perf_counter()
-        for _ in range(calls):
-            agent.learn(num_updates, 64)
-        best = min(best, (time.perf_counter() - start) / (calls * num_updates) * 1e3)
-    return best
-
-
-def learn_and_act_call_ms(calls: int = 1000, repeats: int = 1) -> float:
-    """Mean time of one ``learn_and_act`` call (the default rhythm's one call per env step) at batch 64."""
-    agent = DDPGAgent(3, 1, 2.0, seed=0)
-    rng = np.random.default_rng(0)
-    for _ in range(1000):
-        agent.buffer.add(rng.normal(size=3), rng.uniform(-2, 2, 1), -1.0, rng.normal(size=3), False)
-    state = np.zeros(3, np.float32)
-    agent.learn_and_act(state, 64)
-    best = float("inf")
-    for _ in range(repeats):
-        start = time.perf_counter()
-        for _ in range(calls):
-            agent.learn_and_act(state, 64)
-        best = min(best, (time.perf_counter() - start) / calls * 1e3)
-    return best
+    timer = GradientSteps(jit_compile)
+    return min(timer.step_ms(num_updates, steps) for _ in range(repeats))
 
 
 def bytes_per_transition(transitions: int = 20000) -> tuple[float, float]:
@@ -254,7 +280,8 @@ def bytes_per_transition(transitions: int = 20000) -> tuple[float, float]:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--reference-episodes", type=int, default=2, help="timed episodes of the eager original")
-    parser.add_argument("--episodes", type=int, default=10, help="timed episodes of each ddpg_tf setting")
+    parser.add_argument("--episodes", type=int, default=4, help="timed episodes of each setting per round")
+    parser.add_argument("--rounds", type=int, default=3, help="rounds of the settings in turn; the best is kept")
     parser.add_argument("--json", type=Path, help="also write the results to this file")
     parser.add_argument("--sb3", action="store_true", help="also time Stable-Baselines3's DDPG (optional extra)")
     parser.add_argument("--time-to-learn", action="store_true", help="seconds until Pendulum is learned, seeds 0-2")
@@ -267,25 +294,32 @@ def main() -> None:
         return
 
     print(f"machine: {platform.machine()}, {os.cpu_count()} cores, TensorFlow {tf.__version__}", flush=True)
+    print(f"each setting {args.rounds} times in turn, {args.episodes} episodes each; the best round is kept",
+          flush=True)  # fmt: skip
     reference = reference_steps_per_second(args.reference_episodes)
     print(f"tutorial's eager original:      {reference:7.1f} env steps/s  (1.0x)", flush=True)
-    results = {"reference_steps_per_s": reference}
-    for label, update_every in (("default (update_every=1)", 1), ("update_every=50", 50)):
-        rate = ddpg_tf_steps_per_second(args.episodes, update_every)
-        results[f"update_every_{update_every}_steps_per_s"] = rate
-        results[f"update_every_{update_every}_speedup"] = rate / reference
-        print(f"ddpg_tf {label:24s}{rate:7.1f} env steps/s  ({rate / reference:.1f}x)", flush=True)
+    results: dict[str, Any] = {"reference_steps_per_s": reference, "rounds": args.rounds, "episodes": args.episodes}
+    runs = {"update_every_1": DDPGTFRun(1).steps_per_second, "update_every_50": DDPGTFRun(50).steps_per_second}
     if args.sb3:
-        rate = sb3_steps_per_second(args.episodes)
-        results.update(sb3_steps_per_s=rate, sb3_speedup=rate / reference)
-        print(f"Stable-Baselines3 DDPG (PyTorch)  {rate:7.1f} env steps/s  ({rate / reference:.1f}x)", flush=True)
-    for n in (1, 50):
-        ms = gradient_step_ms(n)
-        results[f"gradient_step_ms_{n}_per_call"] = ms
-        print(f"one gradient step at batch 64, {n:2d} per call: {ms:.2f} ms", flush=True)
-    ms = learn_and_act_call_ms()
-    results["learn_and_act_call_ms"] = ms
-    print(f"one learn_and_act call (a gradient step and the next action): {ms:.2f} ms", flush=True)
+        runs["sb3"] = SB3Run().steps_per_second
+    rates = interleaved({name: (lambda run=run: run(args.episodes)) for name, run in runs.items()}, args.rounds)
+    labels = {"update_every_1": "ddpg_tf default (update_every=1)", "update_every_50": "ddpg_tf update_every=50",
+              "sb3": "Stable-Baselines3 DDPG (PyTorch)"}  # fmt: skip
+    for name, timed in rates.items():
+        rate = timed["best"]
+        results[f"{name}_steps_per_s"], results[f"{name}_speedup"] = rate, rate / reference
+        results[f"{name}_rounds"] = timed["rounds"]
+        print(f"{labels[name]:32s}{rate:7.1f} env steps/s  ({rate / reference:.1f}x)", flush=True)
+
+    timer = GradientSteps()
+    calls = interleaved({"1": lambda: timer.step_ms(1), "50": lambda: timer.step_ms(50),
+                         "learn_and_act": timer.learn_and_act_ms}, args.rounds, best=min)  # fmt: skip
+    for n in ("1", "50"):
+        results[f"gradient_step_ms_{n}_per_call"] = calls[n]["best"]
+        print(f"one gradient step at batch 64, {n:>2s} per call: {calls[n]['best']:.2f} ms", flush=True)
+    results["learn_and_act_call_ms"] = calls["learn_and_act"]["best"]
+    print(f"one learn_and_act call (a gradient step and the next action): {calls['learn_and_act']['best']:.2f} ms",
+          flush=True)  # fmt: skip
     if args.sb3:
         sb3 = results["sb3_steps_per_s"]
         for n, times, most_ms in ((1, 2, 2.2), (50, 3, 1.4)):
@@ -297,7 +331,7 @@ def main() -> None:
         learners = ["ddpg_tf", "ddpg_tf_update_every_50"] + (["sb3"] if args.sb3 else [])
         results["time_to_learn"] = time_to_learn_table(learners, [0, 1, 2])
     if args.scaling:
-        results["scaling"] = scaling_table(max(2, args.episodes // 5), args.sb3)
+        results["scaling"] = scaling_table(2, 2, args.sb3)
     deque_bytes, ring_bytes = bytes_per_transition()
     results.update(deque_bytes_per_transition=deque_bytes, ring_bytes_per_transition=ring_bytes)
     print(f"memory per Pendulum transition: deque of tuples {deque_bytes:.0f} B, "

@@ -65,7 +65,7 @@ class _DirectCall:
 
     ``ConcreteFunction.__call__`` re-checks its arguments and gathers the captured
     variables' handles on every call: on the update (56 captured tensors) that is about
-    0.15-0.2 ms of a 2.5-3 ms single-step call here (benchmarks/results/call_overhead.json).
+    0.15-0.2 ms of a 2.5-3 ms single-step call here (benchmarks/results/profile_step.json).
     The traced signature is fixed, so the checks are done once; inside a gradient tape
     (which must see the variables being read) it takes the ordinary path.
     """
