@@ -1,17 +1,17 @@
-"""Speed and memory of ``ddpg_tf`` against the tutorial's eager original, in one process.
+"""Speed and memory of ``ddpg_tf`` against the tutorial's eager original and Stable-Baselines3.
 
-Timings on shared machines are noisy, so everything is reported as a ratio to the
-reference measured in the same run. Each measurement starts after a warm-up
-(compilation, a buffer that already holds a batch), so it counts steady training
-steps, the ones that make up a 200-episode run.
+Timings on shared machines are noisy, so the settings are timed in turn, a few rounds
+each (the best round is kept, every round stored), and reported as ratios within the run.
+Each measurement starts after a warm-up (compilation, a buffer that already holds a
+batch), so it counts steady training steps, the ones that make up a 200-episode run.
 
     python benchmarks/speed.py            # about 3 minutes on 2 cores
     python benchmarks/speed.py --sb3 --time-to-learn --scaling --json benchmarks/results/speed.json
 
 ``--sb3`` adds Stable-Baselines3's DDPG (``pip install -r benchmarks/requirements-sb3.txt``),
-``--time-to-learn`` the seconds until each learns Pendulum (each run in a fresh process,
-compilation included), ``--scaling`` the rates for bigger batches and other networks with
-the floor their arithmetic sets.
+timed in a process of its own, in turn with ours; ``--time-to-learn`` the seconds until
+each learns Pendulum (each run in a fresh process, compilation included); ``--scaling``
+the rates for bigger batches and another network, beside the floor their arithmetic sets.
 """
 
 from __future__ import annotations
@@ -40,6 +40,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from step_breakdown import arithmetic, matmul_rate  # noqa: E402
 from tutorial_reference import ReferenceAgent, reference_train  # noqa: E402
 
+import ddpg_tf.training as training  # noqa: E402
 from ddpg_tf import DDPGAgent, ReplayBuffer, train  # noqa: E402
 from ddpg_tf.training import Callback  # noqa: E402
 
@@ -54,21 +55,34 @@ def reference_steps_per_second(episodes: int) -> float:
 
 
 class DDPGTFRun:
-    """A warmed-up ``ddpg_tf`` training run on Pendulum, timed a few episodes at a time."""
+    """A warmed-up ``ddpg_tf`` training run on Pendulum, timed a few episodes at a time.
 
-    def __init__(self, update_every: int = 1, hidden_units: tuple[int, ...] = (400, 300), batch_size: int = 64):
+    ``fused=False`` makes ``train`` act and learn in two calls per step (``get_action``,
+    then ``learn(1)``), as it did before ``learn_and_act``: what the fused call saves.
+    """
+
+    def __init__(self, update_every: int = 1, hidden_units: tuple[int, ...] = (400, 300), batch_size: int = 64,
+                 fused: bool = True) -> None:  # fmt: skip
         self.env = gym.make("Pendulum-v1")
         self.agent = DDPGAgent.from_env(self.env, seed=0, hidden_units=hidden_units)
-        self.update_every, self.batch_size = update_every, batch_size
+        self.update_every, self.batch_size, self.fused = update_every, batch_size, fused
         # warm-up and compilation: until the buffer holds a batch and the updates have begun
-        train(self.agent, self.env, warmup_episodes(batch_size), seed=0, update_every=update_every,
-              batch_size=batch_size, verbose=False)  # fmt: skip
+        self._train(warmup_episodes(batch_size), seed=0)
 
     def steps_per_second(self, episodes: int) -> float:
         start = time.perf_counter()
-        history = train(self.agent, self.env, episodes, update_every=self.update_every, batch_size=self.batch_size,
-                        verbose=False)  # fmt: skip
+        history = self._train(episodes)
         return len(history) * 200 / (time.perf_counter() - start)
+
+    def _train(self, episodes: int, seed: int | None = None) -> Any:
+        fusable = training._acts_and_learns_as_ddpg_agent
+        if not self.fused:
+            training._acts_and_learns_as_ddpg_agent = lambda agent: False
+        try:
+            return train(self.agent, self.env, episodes, seed=seed, update_every=self.update_every,
+                         batch_size=self.batch_size, verbose=False)  # fmt: skip
+        finally:
+            training._acts_and_learns_as_ddpg_agent = fusable
 
 
 class SB3Run:
@@ -82,6 +96,48 @@ class SB3Run:
         start = time.perf_counter()
         self.model.learn(episodes * 200, reset_num_timesteps=False)
         return episodes * 200 / (time.perf_counter() - start)
+
+
+class SB3Process:
+    """``SB3Run`` in a process of its own, timed round by round over a pipe.
+
+    PyTorch and TensorFlow then share no process (no thread pools, allocator or garbage
+    collector in common), so neither library's numbers carry the other's costs.
+    """
+
+    def __init__(self, hidden_units: tuple[int, ...] = (400, 300), batch_size: int = 64) -> None:
+        spec = json.dumps({"hidden_units": list(hidden_units), "batch_size": batch_size})
+        self.command = [sys.executable, __file__, "--sb3-child", spec]
+        self.child = subprocess.Popen(self.command, stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                                      stderr=subprocess.DEVNULL, text=True)  # fmt: skip
+        self._answer()  # "ready" once warmed up
+
+    def steps_per_second(self, episodes: int) -> float:
+        assert self.child.stdin is not None
+        self.child.stdin.write(f"{episodes}\n")
+        self.child.stdin.flush()
+        return float(self._answer())
+
+    def _answer(self) -> str:
+        assert self.child.stdout is not None
+        line = self.child.stdout.readline()
+        if not line:
+            raise RuntimeError(f"the Stable-Baselines3 process ended; run {' '.join(self.command)!r} to see why")
+        return line.strip()
+
+    def close(self) -> None:
+        if self.child.stdin is not None:
+            self.child.stdin.close()
+        self.child.wait()
+
+
+def sb3_child(spec: str) -> None:
+    """The other end of ``SB3Process``: warm up, then one timed round per line read."""
+    settings = json.loads(spec)
+    run = SB3Run(tuple(settings["hidden_units"]), settings["batch_size"])
+    print("ready", flush=True)
+    for line in sys.stdin:
+        print(run.steps_per_second(int(line)), flush=True)
 
 
 def interleaved(measurements: dict[str, Callable[[], float]], rounds: int, best: Callable = max) -> dict[str, Any]:
@@ -198,9 +254,12 @@ def scaling_table(episodes: int, rounds: int, with_sb3: bool) -> list[dict[str, 
             flops = sum(arithmetic(batch, 3, 1, hidden).values())
             rate = matmul_rate(batch, hidden[0], hidden[1], steps=50, repeats=3)
             runs = {"ddpg_tf": DDPGTFRun(1, hidden, batch).steps_per_second}
-            if with_sb3:
-                runs["sb3"] = SB3Run(hidden, batch).steps_per_second
+            sb3_process = SB3Process(hidden, batch) if with_sb3 else None
+            if sb3_process is not None:
+                runs["sb3"] = sb3_process.steps_per_second
             timed = interleaved({name: (lambda run=run: run(episodes)) for name, run in runs.items()}, rounds)
+            if sb3_process is not None:
+                sb3_process.close()
             row = {"hidden_units": list(hidden), "batch_size": batch, "mflop_per_step": flops / 1e6,
                    "matmul_gflops": rate / 1e9, "floor_steps_per_s": rate / flops,
                    **{f"{name}_steps_per_s": timed[name]["best"] for name in runs},
@@ -287,7 +346,11 @@ def main() -> None:
     parser.add_argument("--time-to-learn", action="store_true", help="seconds until Pendulum is learned, seeds 0-2")
     parser.add_argument("--scaling", action="store_true", help="batch 64/256/1024 and 400-300/256-256 networks")
     parser.add_argument("--one-time-to-learn", nargs=2, metavar=("LEARNER", "SEED"), help=argparse.SUPPRESS)
+    parser.add_argument("--sb3-child", help=argparse.SUPPRESS)
     args = parser.parse_args()
+    if args.sb3_child:  # SB3Process's child
+        sb3_child(args.sb3_child)
+        return
     if args.one_time_to_learn:  # a child process of --time-to-learn
         learner, seed = args.one_time_to_learn
         print(json.dumps(seconds_to_learn(learner, int(seed))))
@@ -299,11 +362,18 @@ def main() -> None:
     reference = reference_steps_per_second(args.reference_episodes)
     print(f"tutorial's eager original:      {reference:7.1f} env steps/s  (1.0x)", flush=True)
     results: dict[str, Any] = {"reference_steps_per_s": reference, "rounds": args.rounds, "episodes": args.episodes}
-    runs = {"update_every_1": DDPGTFRun(1).steps_per_second, "update_every_50": DDPGTFRun(50).steps_per_second}
-    if args.sb3:
-        runs["sb3"] = SB3Run().steps_per_second
+    runs = {"update_every_1": DDPGTFRun(1).steps_per_second,
+            "update_every_1_two_calls": DDPGTFRun(1, fused=False).steps_per_second,
+            "update_every_50": DDPGTFRun(50).steps_per_second}  # fmt: skip
+    sb3_process = SB3Process() if args.sb3 else None
+    if sb3_process is not None:
+        runs["sb3"] = sb3_process.steps_per_second
     rates = interleaved({name: (lambda run=run: run(args.episodes)) for name, run in runs.items()}, args.rounds)
-    labels = {"update_every_1": "ddpg_tf default (update_every=1)", "update_every_50": "ddpg_tf update_every=50",
+    if sb3_process is not None:
+        sb3_process.close()
+    labels = {"update_every_1": "ddpg_tf default (update_every=1)",
+              "update_every_1_two_calls": "  the same in two calls per step",
+              "update_every_50": "ddpg_tf update_every=50",
               "sb3": "Stable-Baselines3 DDPG (PyTorch)"}  # fmt: skip
     for name, timed in rates.items():
         rate = timed["best"]
