@@ -408,7 +408,9 @@ print("DDPG Bellman targets identical under both labels:", np.array_equal(target
 #
 # Steps 4–8 of the inner loop are one XLA-compiled call, `DDPGAgent.learn(n)`
 # (which does `n` of them; `DDPGAgent.update` is `learn(1)`), and `train` calls it
-# after every environment step.
+# after every environment step. In that rhythm the same call also computes the
+# updated actor's action for the next state (`DDPGAgent.learn_and_act`): step 1 of the
+# next pass, with the same result as asking for it separately, one call fewer.
 #
 # The package's options go beyond Algorithm 1, each after a later paper:
 #
