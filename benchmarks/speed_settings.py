@@ -42,6 +42,8 @@ SETTINGS: dict[str, tuple[dict[str, str], int | None, bool]] = {
     "XLA, --xla_cpu_enable_fast_math=true": ({"XLA_FLAGS": "--xla_cpu_enable_fast_math=true"}, None, True),
     "XLA, glibc malloc keeps large blocks (no mmap, no trim)": (
         {"MALLOC_MMAP_THRESHOLD_": str(32 * 2**20), "MALLOC_TRIM_THRESHOLD_": str(2**30)}, None, True),
+    "XLA, dots through YNNPACK (--xla_cpu_experimental_ynn_fusion_type=LIBRARY_FUSION_TYPE_DOT)": (
+        {"XLA_FLAGS": "--xla_cpu_experimental_ynn_fusion_type=LIBRARY_FUSION_TYPE_DOT"}, None, True),
     "no XLA (TensorFlow graph, oneDNN)": ({}, None, False),
     "no XLA, oneDNN off": ({"TF_ENABLE_ONEDNN_OPTS": "0"}, None, False),
 }

@@ -64,10 +64,11 @@ class _DirectCall:
     """A traced concrete function, called through TensorFlow's flat entry point when it can be.
 
     ``ConcreteFunction.__call__`` re-checks its arguments and gathers the captured
-    variables' handles on every call: on the update (56 captured tensors) that is about
-    0.15-0.2 ms of a 2.5-3 ms single-step call here (benchmarks/results/profile_step.json).
-    The traced signature is fixed, so the checks are done once; inside a gradient tape
-    (which must see the variables being read) it takes the ordinary path.
+    variables' handles on every call (56 on the update). The traced signature is fixed,
+    so that is done once here; with the ``[gamma, tau]`` tensor kept between calls it cut
+    the Python share of a single-step ``learn`` from 0.92 to 0.63 ms under the profiler
+    (``benchmarks/results/profile_step.json``). Inside a gradient tape, which must see
+    the variables being read, it takes the ordinary path.
     """
 
     def __init__(self, concrete: Any) -> None:
@@ -314,9 +315,10 @@ class DDPGAgent:
         """``update(batch_size)``, then the updated actor's noise-free action at ``next_state``, in one call.
 
         The tutorial's loop asks for an action right after every update; doing both in
-        one compiled call saves one TensorFlow call per environment step (about 0.4 ms
-        here, benchmarks/results/speed.json). ``explore(action)`` then adds the noise
-        ``get_action`` would have added, so a loop that uses it draws the same noise.
+        one compiled call saves one TensorFlow call per environment step, a few per cent
+        of a step here (304.1 against 298.0 env steps/s in benchmarks/results/speed.json).
+        ``explore(action)`` then adds the noise ``get_action`` would have added, so a loop
+        that uses it draws the same noise.
         Before the buffer holds a batch there is no update: the action comes alone.
         Prioritized replay and parameter noise take the two separate calls.
 

@@ -335,13 +335,11 @@ def _acts_and_learns_as_ddpg_agent(agent: DDPGAgent) -> bool:
     Not with parameter noise (its perturbed actor acts) nor prioritized replay (no
     fused call), nor when a subclass or the instance replaced one of the methods.
     """
-    if agent.perturbed_actor is not None or agent.config.prioritized_replay:
+    if not isinstance(agent, DDPGAgent) or agent.perturbed_actor is not None or agent.config.prioritized_replay:
         return False
     kind = type(agent)
     same = all(getattr(kind, name) is getattr(DDPGAgent, name) for name in ("learn", "get_action", "update"))
-    return same and isinstance(agent, DDPGAgent) and not any(
-        name in vars(agent) for name in ("learn", "get_action", "learn_and_act", "explore")
-    )
+    return same and not any(name in vars(agent) for name in ("learn", "get_action", "learn_and_act", "explore"))
 
 
 class EpisodeLogger(Callback):
