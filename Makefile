@@ -5,7 +5,7 @@ PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed-$(shell cksum requirements.txt | cut -d' ' -f1)
 RAY_STAMP := $(VENV)/.ray-$(shell cksum requirements-ray.txt | cut -d' ' -f1)
 
-.PHONY: install install-ray sweep sweep-ray environments train test lab tensorboard notebooks solutions exercises benchmark learning-results lint clean
+.PHONY: install install-ray sweep sweep-ray environments train test lab tensorboard notebooks solutions exercises benchmark benchmark-results learning-results lint clean
 
 $(STAMP): requirements.txt pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -55,9 +55,13 @@ lab: install
 	$(PY) -m jupyter lab --LabApp.app_settings_dir="$(CURDIR)/.jupyterlab/settings" \
 		$(if $(filter 0,$(shell id -u)),--allow-root,) $(ARGS)
 
-## Speed and memory against the tutorial's eager original (about 4 minutes).
+## Speed and memory against the tutorial's eager original (about 4 minutes; prints, stores nothing).
 benchmark: install
-	$(PY) benchmarks/speed.py --json benchmarks/results/speed.json
+	$(PY) benchmarks/speed.py
+
+## The README's stored speed run: also SB3 (pip install -r benchmarks/requirements-sb3.txt), time to learn, scaling (about 12 minutes).
+benchmark-results: install
+	$(PY) benchmarks/speed.py --sb3 --time-to-learn --scaling --json benchmarks/results/speed.json | tee benchmarks/results/speed.txt
 
 ## The README's learning table: seeds 0, 1, 2, 200 episodes each, 10 test episodes (about 10 minutes).
 learning-results: install
