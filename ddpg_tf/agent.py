@@ -185,6 +185,8 @@ class DDPGAgent:
             self.noise.bind(self.actor, self._new_actor)  # explores with a perturbed copy, redrawn each episode
         self._compiled = CompiledFunctions(self._compiled_table(), config.jit_compile)
         self._last_actor_loss = float("nan")
+        self._rates_key: tuple[float, float] | None = None  # the (gamma, tau) that _rates_tensor holds
+        self._rates_tensor: tf.Tensor | None = None
 
     def _new_actor(self) -> Actor:
         actor = Actor(self.action_dim, self.action_high, self.action_low, self.config.hidden_units,
@@ -325,10 +327,9 @@ class DDPGAgent:
         :return: ``(losses or None, action)`` with the action of shape ``(action_dim,)``, not clipped.
         """
         state = as_vector(next_state, self.state_dim, "next_state")[None]
-        if self.buffer.size() < batch_size:
-            return None, self._compiled["policy"](tf.constant(state)).numpy()[0]
-        if self.config.prioritized_replay or self.perturbed_actor is not None:
-            return self.learn(1, batch_size), self._compiled["policy"](tf.constant(state)).numpy()[0]
+        if self.buffer.size() < batch_size or self.config.prioritized_replay or self.perturbed_actor is not None:
+            losses = self.learn(1, batch_size)  # None while the buffer holds less than a batch
+            return losses, self._compiled["policy"](tf.constant(state)).numpy()[0]
         rows = tf.constant(self.buffer.sample_for_update(1, batch_size).rows)
         critic_loss, actor_loss, action = self._compiled["learn_and_act"](rows, self._rates(), tf.constant(state))
         return self._losses(critic_loss, actor_loss), action.numpy()[0]
@@ -345,7 +346,7 @@ class DDPGAgent:
     def _rates(self) -> tf.Tensor:
         """``[gamma, tau]`` as the compiled update takes them, rebuilt only when either was changed."""
         key = (self.gamma, self.tau)
-        if getattr(self, "_rates_key", None) != key:
+        if self._rates_key != key:
             self._rates_key, self._rates_tensor = key, tf.constant(np.array(key, dtype=np.float32))
         return self._rates_tensor
 

@@ -277,14 +277,13 @@ def train(
     # The tutorial's rhythm asks for an action right after each update: learn_and_act does
     # both in one TensorFlow call, unless a subclass changed how the agent acts or learns.
     fused = update_every == 1 and _acts_and_learns_as_ddpg_agent(agent)
-    prepared = None  # the updated actor's action at the state the loop goes on from
     interrupted = False
     try:
         for episode in range(len(rewards_history), num_episodes):
             if max_total_steps is not None and total_steps >= max_total_steps:
                 break
             state, _ = env.reset(seed=seed if episode == 0 else None)
-            prepared = None  # it was for the state the last episode ended in
+            prepared = None  # the updated actor's action at the state the loop goes on from
             episode_reward = 0.0
             losses: tuple[float, float] | None = None
             for _ in range(max_steps):
