@@ -8,6 +8,10 @@ process:
 
 * XLA (what the agent uses) and TensorFlow's graph executor (oneDNN), in float32 and bfloat16
   (this CPU has AMX and AVX-512 bfloat16 units);
+* both in float32 again with the process pinned to one core: how much of each rate the
+  second core gives;
+* XLA with each product computed as two independent halves (150 output columns each), work
+  that XLA could hand to both cores;
 * XLA with each of its CPU dot-library flags (oneDNN, XNNPACK, YNNPACK);
 * numpy's large float32 product (2048 x 2048) on one and on two threads: how much the second
   core adds.
@@ -37,7 +41,7 @@ XLA_DOT_FLAGS = [
 
 
 def chain_gflops(dtype_name: str, jit_compile: bool, batch: int = 64, n_in: int = 400, n_out: int = 300,
-                 products: int = 200, repeats: int = 5) -> float:  # fmt: skip
+                 products: int = 200, repeats: int = 5, halves: bool = False) -> float:  # fmt: skip
     """GFLOP/s of ``products`` dependent (batch x n_in) @ (n_in x n_out) products in one compiled call."""
     import numpy as np
     import tensorflow as tf
@@ -46,12 +50,18 @@ def chain_gflops(dtype_name: str, jit_compile: bool, batch: int = 64, n_in: int 
     x0 = tf.constant(np.random.default_rng(0).normal(size=(batch, n_in)), dtype)
     w = tf.Variable(tf.constant(np.random.default_rng(1).normal(size=(n_in, n_out)) * 0.01, dtype))
 
+    def product(x: tf.Tensor) -> tf.Tensor:
+        if not halves:
+            return tf.matmul(x, w)
+        half = n_out // 2
+        return tf.concat([tf.matmul(x, w[:, :half]), tf.matmul(x, w[:, half:])], axis=1)
+
     @tf.function(jit_compile=jit_compile)
     def chain(x: tf.Tensor) -> tf.Tensor:
         total = tf.zeros([batch, n_out], dtype)
         for _ in tf.range(products):
             x = x + tf.constant(1e-3, dtype)  # a new input each time: the product cannot be hoisted
-            total = total + tf.matmul(x, w)
+            total = total + product(x)
         return total
 
     chain(x0).numpy()
@@ -77,8 +87,9 @@ def numpy_gflops(size: int = 2048, repeats: int = 5) -> float:
     return 2 * size**3 / best / 1e9
 
 
-def in_fresh_process(what: list[str], env: dict[str, str]) -> float:
-    output = subprocess.run([sys.executable, __file__, "--one", *what], env={**os.environ, **env},
+def in_fresh_process(what: list[str], env: dict[str, str], one_core: bool = False) -> float:
+    pin = ["--one-core"] if one_core else []
+    output = subprocess.run([sys.executable, __file__, *pin, "--one", *what], env={**os.environ, **env},
                             check=True, capture_output=True, text=True).stdout  # fmt: skip
     return float(output.strip().splitlines()[-1])
 
@@ -87,18 +98,24 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--json", type=Path, help="also write the results to this file")
     parser.add_argument("--one", nargs="+", help=argparse.SUPPRESS)
+    parser.add_argument("--one-core", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args()
+    if args.one_core:  # before TensorFlow starts, so that its thread pools see one core
+        os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})
     if args.one:  # a child process: one measurement, printed last
         os.environ.setdefault("TF_CPP_MIN_LOG_LEVEL", "2")
         kind, *rest = args.one
-        print(numpy_gflops() if kind == "numpy" else chain_gflops(rest[0], kind == "xla"))
+        if kind == "numpy":
+            print(numpy_gflops())
+        else:
+            print(chain_gflops(rest[0], jit_compile=kind.startswith("xla"), halves=kind == "xla-halves"))
         return
 
     quiet = {"TF_CPP_MIN_LOG_LEVEL": "2"}
     rows = []
 
-    def measure(label: str, what: list[str], env: dict[str, str]) -> None:
-        gflops = in_fresh_process(what, {**quiet, **env})
+    def measure(label: str, what: list[str], env: dict[str, str], one_core: bool = False) -> None:
+        gflops = in_fresh_process(what, {**quiet, **env}, one_core)
         rows.append({"setting": label, "gflops": gflops})
         print(f"{gflops:7.1f} GFLOP/s  {label}", flush=True)
 
@@ -106,6 +123,9 @@ def main() -> None:
     for kind, label in (("xla", "XLA"), ("graph", "TensorFlow graph (oneDNN)")):
         for dtype in ("float32", "bfloat16"):
             measure(f"{label}, {dtype}", [kind, dtype], {})
+    for kind, label in (("xla", "XLA"), ("graph", "TensorFlow graph (oneDNN)")):
+        measure(f"{label}, float32, pinned to one core", [kind, "float32"], {}, one_core=True)
+    measure("XLA, float32, each product as two halves", ["xla-halves", "float32"], {})
     for flag in XLA_DOT_FLAGS:
         measure(f"XLA, float32, {flag}", ["xla", "float32"], {"XLA_FLAGS": flag})
     measure("XLA, float32 (again, after the flags)", ["xla", "float32"], {})
