@@ -1,0 +1,223 @@
+"""Other ways to write the gradient step, timed beside the agent's own in one process.
+
+Issue 12 lists candidates for a faster step. Three are written here in plain TensorFlow,
+each the agent's DDPG step exactly (the tutorial's networks, learning rates, gamma and tau,
+Keras' Adam formula), so that only the way it is written differs:
+
+* ``per-layer, XLA``: one variable per kernel and per bias, as Keras keeps them, compiled
+  with XLA like the agent's update. The control: what Keras' layers and optimizer cost.
+* ``flat, XLA``: one variable per network and per Adam moment (11 captured variables
+  instead of 51), cut into the layers' matrices inside the step. Fewer variables for every
+  call to hand over, and Adam and the soft updates as one pass per network.
+* ``per-layer, graph, fused Adam``: no XLA, so the products are oneDNN's (twice XLA's rate
+  on two cores, ``benchmarks/matmul_options.py``), and Adam as TensorFlow's one-kernel
+  ``ResourceApplyAdam`` per variable, to keep the graph's operation count down.
+
+Every variant starts from the agent's weights and takes the same batches;
+``tests/test_update_variants.py`` checks that each ends at the agent's weights, so the
+timings compare the same arithmetic. The variants and the agent are timed in turn, in
+rounds, at batch 64: single-step calls back to back, and calls of 50 steps.
+
+    python benchmarks/update_variants.py --json benchmarks/results/update_variants.json
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import sys
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+os.environ.setdefault("TF_CPP_MIN_LOG_LEVEL", "2")
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+import numpy as np  # noqa: E402
+import tensorflow as tf  # noqa: E402
+
+from ddpg_tf import DDPGAgent  # noqa: E402
+
+BETA_1, BETA_2, EPSILON = 0.9, 0.999, 1e-7  # Keras' Adam defaults, which the agent uses
+VARIANTS = ("per-layer, XLA", "flat, XLA", "per-layer, graph, fused Adam")
+
+
+class Network:
+    """A network's weights as a list of matrices, held per layer or in one flat variable."""
+
+    def __init__(self, values: list[np.ndarray], flat: bool) -> None:
+        self.shapes = [v.shape for v in values]
+        self.sizes = [int(v.size) for v in values]
+        self.flat = flat
+        if flat:
+            self.variables = [tf.Variable(np.concatenate([v.ravel() for v in values]))]
+        else:
+            self.variables = [tf.Variable(v) for v in values]
+
+    def matrices(self, variables: list[tf.Tensor] | None = None) -> list[tf.Tensor]:
+        """The layers' kernels and biases, read from ``variables`` (default: this network's own)."""
+        variables = self.variables if variables is None else variables
+        if not self.flat:
+            return list(variables)
+        parts = tf.split(variables[0], self.sizes)
+        return [tf.reshape(part, shape) for part, shape in zip(parts, self.shapes)]
+
+    def values(self) -> list[np.ndarray]:
+        return [m.numpy() for m in self.matrices()]
+
+
+def actor_forward(w: list[tf.Tensor], states: tf.Tensor, scale: tf.Tensor, offset: tf.Tensor) -> tf.Tensor:
+    x = tf.nn.relu(states @ w[0] + w[1])
+    x = tf.nn.relu(x @ w[2] + w[3])
+    return offset + scale * tf.tanh(x @ w[4] + w[5])
+
+
+def critic_forward(w: list[tf.Tensor], states: tf.Tensor, actions: tf.Tensor) -> tf.Tensor:
+    x = tf.nn.relu(states @ w[0] + w[1])  # the action joins after the first layer, as in the agent
+    x = tf.nn.relu(tf.concat([x, actions], axis=-1) @ w[2] + w[3])
+    return x @ w[4] + w[5]
+
+
+class Adam:
+    """Keras' Adam over a network's variables, either as element-wise updates or as TensorFlow's fused kernel."""
+
+    def __init__(self, network: Network, learning_rate: float, fused: bool) -> None:
+        self.moments = [(tf.Variable(tf.zeros_like(v)), tf.Variable(tf.zeros_like(v))) for v in network.variables]
+        self.steps = tf.Variable(0.0)
+        self.learning_rate = learning_rate
+        self.fused = fused
+
+    def apply(self, gradients: list[tf.Tensor], variables: list[tf.Variable]) -> None:
+        step = self.steps.assign_add(1.0)
+        beta_1_power, beta_2_power = tf.pow(BETA_1, step), tf.pow(BETA_2, step)
+        if self.fused:
+            for gradient, variable, (m, v) in zip(gradients, variables, self.moments):
+                tf.raw_ops.ResourceApplyAdam(
+                    var=variable.handle, m=m.handle, v=v.handle, beta1_power=beta_1_power,
+                    beta2_power=beta_2_power, lr=self.learning_rate, beta1=BETA_1, beta2=BETA_2,
+                    epsilon=EPSILON, grad=gradient,
+                )  # fmt: skip
+            return
+        alpha = self.learning_rate * tf.sqrt(1.0 - beta_2_power) / (1.0 - beta_1_power)
+        for gradient, variable, (m, v) in zip(gradients, variables, self.moments):
+            m.assign_add((gradient - m) * (1.0 - BETA_1))
+            v.assign_add((tf.square(gradient) - v) * (1.0 - BETA_2))
+            variable.assign_sub((m * alpha) / (tf.sqrt(v) + EPSILON))
+
+
+class PlainUpdate:
+    """The agent's DDPG update in plain TensorFlow, in one of ``VARIANTS``, from the agent's current weights."""
+
+    def __init__(self, agent: DDPGAgent, variant: str) -> None:
+        if variant not in VARIANTS:
+            raise ValueError(f"unknown variant {variant!r}; choose from {VARIANTS}")
+        flat = variant.startswith("flat")
+        fused = variant.endswith("fused Adam")
+        self.networks = {name: Network(model.get_weights(), flat) for name, model in agent.networks().items()}
+        self.actor_adam = Adam(self.networks["actor"], agent.config.actor_lr, fused)
+        self.critic_adam = Adam(self.networks["critic"], agent.config.critic_lr, fused)
+        self.columns = agent.buffer.columns
+        self.scale, self.offset = agent.actor._scale, agent.actor._offset
+        self.rates = tf.constant([agent.gamma, agent.tau], tf.float32)
+        learn = tf.function(self._learn, jit_compile=not variant.endswith("fused Adam"))
+        self.learn = learn.get_concrete_function(tf.TensorSpec([None, None, agent.buffer.row_width], tf.float32))
+
+    def _step(self, rows: tf.Tensor) -> tuple[tf.Tensor, tf.Tensor]:
+        gamma, tau = self.rates[0], self.rates[1]
+        fields = ("states", "actions", "rewards", "next_states", "dones")
+        states, actions, rewards, next_states, dones = (rows[:, self.columns[name]] for name in fields)
+        actor, critic = self.networks["actor"], self.networks["critic"]
+        target_actor, target_critic = self.networks["target_actor"], self.networks["target_critic"]
+        next_actions = actor_forward(target_actor.matrices(), next_states, self.scale, self.offset)
+        targets = rewards + gamma * (1.0 - dones) * critic_forward(target_critic.matrices(), next_states, next_actions)
+
+        with tf.GradientTape() as tape:
+            critic_loss = tf.reduce_mean(tf.square(targets - critic_forward(critic.matrices(), states, actions)))
+        self.critic_adam.apply(tape.gradient(critic_loss, critic.variables), critic.variables)
+
+        with tf.GradientTape() as tape:
+            chosen = actor_forward(actor.matrices(), states, self.scale, self.offset)
+            actor_loss = -tf.reduce_mean(critic_forward(critic.matrices(), states, chosen))
+        self.actor_adam.apply(tape.gradient(actor_loss, actor.variables), actor.variables)
+
+        for target, online in ((target_actor, actor), (target_critic, critic)):
+            for target_var, online_var in zip(target.variables, online.variables):
+                target_var.assign(tau * online_var + (1.0 - tau) * target_var)
+        return critic_loss, actor_loss
+
+    def _learn(self, batches: tf.Tensor) -> tuple[tf.Tensor, tf.Tensor]:
+        critic_total, actor_total = tf.constant(0.0), tf.constant(0.0)
+        for i in tf.range(tf.shape(batches)[0]):
+            critic_loss, actor_loss = self._step(batches[i])
+            critic_total += critic_loss
+            actor_total += actor_loss
+        steps = tf.cast(tf.shape(batches)[0], tf.float32)
+        return critic_total / steps, actor_total / steps
+
+    def captured_variables(self) -> int:
+        return len(self.learn.captured_inputs)
+
+
+def filled_agent(seed: int = 0) -> DDPGAgent:
+    """A Pendulum-sized agent whose buffer holds 1000 random transitions."""
+    agent = DDPGAgent(3, 1, 2.0, seed=seed)
+    rng = np.random.default_rng(seed)
+    for _ in range(1000):
+        agent.buffer.add(rng.normal(size=3), rng.uniform(-2, 2, 1), -1.0, rng.normal(size=3), False)
+    return agent
+
+
+def per_step_ms(call: Callable[[tf.Tensor], object], batches: tf.Tensor, calls: int) -> float:
+    """Mean milliseconds per gradient step over ``calls`` back-to-back calls on ``batches``."""
+    start = time.perf_counter()
+    for _ in range(calls):
+        critic_loss, _ = call(batches)
+        float(critic_loss)  # wait for the result, as the agent's learn does
+    return (time.perf_counter() - start) / (calls * int(batches.shape[0])) * 1e3
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--rounds", type=int, default=4, help="rounds of timings; each setting keeps its best")
+    parser.add_argument("--json", type=Path, help="also write the results to this file")
+    args = parser.parse_args()
+
+    agent = filled_agent()
+    agent_learn = agent._compiled["learn"]
+    rates = agent._rates()
+    contenders: dict[str, Callable[[tf.Tensor], object]] = {"agent (Keras, XLA)": lambda rows: agent_learn(rows, rates)}
+    captured = {"agent (Keras, XLA)": len(agent_learn.concrete.captured_inputs)}
+    for variant in VARIANTS:
+        update = PlainUpdate(agent, variant)
+        contenders[variant] = update.learn
+        captured[variant] = update.captured_variables()
+    one = tf.constant(agent.buffer.sample_for_update(1, 64).rows)
+    fifty = tf.constant(agent.buffer.sample_for_update(50, 64).rows)
+    for call in contenders.values():  # compile both shapes before any timing
+        per_step_ms(call, one, 3), per_step_ms(call, fifty, 1)
+
+    rounds: dict[str, list[dict[str, float]]] = {name: [] for name in contenders}
+    for r in range(args.rounds):
+        for name, call in contenders.items():
+            rounds[name].append({"one_per_call_ms": per_step_ms(call, one, 300),
+                                 "fifty_per_call_ms": per_step_ms(call, fifty, 10)})  # fmt: skip
+        print(f"round {r + 1} of {args.rounds} done", flush=True)
+
+    print(f"{'':32s} {'captured variables':>18s} {'1 step per call':>16s} {'50 per call, per step':>22s}")
+    results = []
+    for name, timings in rounds.items():
+        best_one = min(t["one_per_call_ms"] for t in timings)
+        best_fifty = min(t["fifty_per_call_ms"] for t in timings)
+        print(f"{name:32s} {captured[name]:18d} {best_one:13.2f} ms {best_fifty:19.2f} ms")
+        results.append({"variant": name, "captured_variables": captured[name], "best_one_per_call_ms": best_one,
+                        "best_fifty_per_call_ms": best_fifty, "rounds": timings})  # fmt: skip
+    if args.json:
+        args.json.parent.mkdir(parents=True, exist_ok=True)
+        machine = f"{platform.machine()}, {os.cpu_count()} cores, TensorFlow {tf.__version__}"
+        args.json.write_text(json.dumps({"machine": machine, "batch": 64, "results": results}, indent=2) + "\n")
+
+
+if __name__ == "__main__":
+    main()
