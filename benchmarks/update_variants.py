@@ -12,10 +12,18 @@ Keras' Adam formula), so that only the way it is written differs:
 * ``per-layer, graph, fused Adam``: no XLA, so the products are oneDNN's (twice XLA's rate
   on two cores, ``benchmarks/matmul_options.py``), and Adam as TensorFlow's one-kernel
   ``ResourceApplyAdam`` per variable, to keep the graph's operation count down.
+* ``per-layer, XLA, action gradient alone``: the first variant, with the critic's
+  gradient at its action input computed on its own. The critic's second layer multiplies
+  the state features and the action joined, (64 x 401) @ (401 x 300); differentiated, that
+  gives the gradient for all 401 inputs, (64 x 300) @ (300 x 401), and XLA keeps the whole
+  product although the actor's step uses one column of it (the action's): one of the
+  step's ten large products, 99.75% unused (seen in XLA's optimised HLO). Here each part's
+  gradient is its own product, so the unused one is dropped. The sums run in another
+  order, so the numbers differ in the last bits (not bit for bit the agent's).
 
 Every variant starts from the agent's weights and takes the same batches;
-``tests/test_update_variants.py`` checks that each ends at the agent's weights, so the
-timings compare the same arithmetic. The variants and the agent are timed in turn, in
+``tests/test_update_variants.py`` checks that each ends at the agent's weights (to within
+rounding), so the timings compare the same arithmetic. The variants and the agent are timed in turn, in
 rounds, at batch 64: single-step calls back to back, and calls of 50 steps.
 
     python benchmarks/update_variants.py --json benchmarks/results/update_variants.json
@@ -41,7 +49,7 @@ import tensorflow as tf  # noqa: E402
 from ddpg_tf import DDPGAgent  # noqa: E402
 
 BETA_1, BETA_2, EPSILON = 0.9, 0.999, 1e-7  # Keras' Adam defaults, which the agent uses
-VARIANTS = ("per-layer, XLA", "flat, XLA", "per-layer, graph, fused Adam")
+VARIANTS = ("per-layer, XLA", "flat, XLA", "per-layer, graph, fused Adam", "per-layer, XLA, action gradient alone")
 
 
 class Network:
@@ -74,9 +82,29 @@ def actor_forward(w: list[tf.Tensor], states: tf.Tensor, scale: tf.Tensor, offse
     return offset + scale * tf.tanh(x @ w[4] + w[5])
 
 
-def critic_forward(w: list[tf.Tensor], states: tf.Tensor, actions: tf.Tensor) -> tf.Tensor:
+def joined_product(features: tf.Tensor, actions: tf.Tensor, kernel: tf.Tensor) -> tf.Tensor:
+    """``concat([features, actions]) @ kernel``, with each input's gradient a product of its own."""
+
+    @tf.custom_gradient
+    def product(features: tf.Tensor, actions: tf.Tensor, kernel: tf.Tensor) -> tuple[tf.Tensor, Callable]:
+        joined = tf.concat([features, actions], axis=-1)
+        n = features.shape[-1]
+
+        def gradient(upstream: tf.Tensor) -> tuple[tf.Tensor, tf.Tensor, tf.Tensor]:
+            return (tf.matmul(upstream, kernel[:n], transpose_b=True),
+                    tf.matmul(upstream, kernel[n:], transpose_b=True),
+                    tf.matmul(joined, upstream, transpose_a=True))  # fmt: skip
+
+        return joined @ kernel, gradient
+
+    return product(features, actions, tf.convert_to_tensor(kernel))
+
+
+def critic_forward(w: list[tf.Tensor], states: tf.Tensor, actions: tf.Tensor, split_gradient: bool = False,
+                   ) -> tf.Tensor:  # fmt: skip
     x = tf.nn.relu(states @ w[0] + w[1])  # the action joins after the first layer, as in the agent
-    x = tf.nn.relu(tf.concat([x, actions], axis=-1) @ w[2] + w[3])
+    joined = joined_product(x, actions, w[2]) if split_gradient else tf.concat([x, actions], axis=-1) @ w[2]
+    x = tf.nn.relu(joined + w[3])
     return x @ w[4] + w[5]
 
 
@@ -115,6 +143,7 @@ class PlainUpdate:
             raise ValueError(f"unknown variant {variant!r}; choose from {VARIANTS}")
         flat = variant.startswith("flat")
         fused = variant.endswith("fused Adam")
+        self.split_gradient = variant.endswith("action gradient alone")
         self.networks = {name: Network(model.get_weights(), flat) for name, model in agent.networks().items()}
         self.actor_adam = Adam(self.networks["actor"], agent.config.actor_lr, fused)
         self.critic_adam = Adam(self.networks["critic"], agent.config.critic_lr, fused)
@@ -134,12 +163,13 @@ class PlainUpdate:
         targets = rewards + gamma * (1.0 - dones) * critic_forward(target_critic.matrices(), next_states, next_actions)
 
         with tf.GradientTape() as tape:
-            critic_loss = tf.reduce_mean(tf.square(targets - critic_forward(critic.matrices(), states, actions)))
+            q_values = critic_forward(critic.matrices(), states, actions, self.split_gradient)
+            critic_loss = tf.reduce_mean(tf.square(targets - q_values))
         self.critic_adam.apply(tape.gradient(critic_loss, critic.variables), critic.variables)
 
         with tf.GradientTape() as tape:
             chosen = actor_forward(actor.matrices(), states, self.scale, self.offset)
-            actor_loss = -tf.reduce_mean(critic_forward(critic.matrices(), states, chosen))
+            actor_loss = -tf.reduce_mean(critic_forward(critic.matrices(), states, chosen, self.split_gradient))
         self.actor_adam.apply(tape.gradient(actor_loss, actor.variables), actor.variables)
 
         for target, online in ((target_actor, actor), (target_critic, critic)):

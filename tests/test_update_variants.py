@@ -20,9 +20,10 @@ def test_variant_takes_the_agents_steps(variant):
 
     agent_losses = agent._compiled["learn"](rows, agent._rates())
     variant_losses = update.learn(rows)
-    # Without XLA the products are oneDNN's and round differently; Adam's first steps, about
-    # the learning rate (1e-3, 2e-3) each, amplify that. A wrong formula is off by a step.
-    atol = 1e-4 if "graph" in variant else 1e-6
+    # Without XLA the products are oneDNN's, and the split gradient sums in another order:
+    # both round differently, and Adam's first steps, about the learning rate (1e-3, 2e-3)
+    # each, amplify that. A wrong formula is off by a whole step.
+    atol = 1e-4 if "graph" in variant or "alone" in variant else 1e-6
 
     np.testing.assert_allclose([float(x) for x in variant_losses], [float(x) for x in agent_losses], rtol=1e-4)
     for name, network in agent.networks().items():
