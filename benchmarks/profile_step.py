@@ -51,7 +51,7 @@ def _package_root() -> str:
 
 
 sys.path.insert(0, _package_root())
-from ddpg_tf import DDPGAgent  # noqa: E402
+from filled_agent import filled_agent  # noqa: E402
 
 PROGRAM = "CpuExecutable::ExecuteAsyncOnStream"
 RUNTIME = "TFE_Py_ExecuteCancelable"
@@ -117,14 +117,6 @@ def breakdown(events: list[dict], per_call_s: float, steps: int) -> dict:
     }
     result["XLA program per gradient step (ms)"] = program_ms / steps
     return result
-
-
-def filled_agent(seed: int = 0) -> DDPGAgent:
-    agent = DDPGAgent(3, 1, 2.0, seed=seed)
-    rng = np.random.default_rng(seed)
-    for _ in range(1000):
-        agent.buffer.add(rng.normal(size=3), rng.uniform(-2, 2, 1), -1.0, rng.normal(size=3), False)
-    return agent
 
 
 def main() -> None:

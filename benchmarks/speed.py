@@ -37,6 +37,7 @@ import tensorflow as tf  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+from filled_agent import filled_agent  # noqa: E402
 from step_breakdown import arithmetic, matmul_rate  # noqa: E402
 from tutorial_reference import ReferenceAgent, reference_train  # noqa: E402
 
@@ -277,10 +278,7 @@ class GradientSteps:
     """An agent with a filled buffer whose compiled calls are timed, at batch 64."""
 
     def __init__(self, jit_compile: bool = True) -> None:
-        self.agent = DDPGAgent(3, 1, 2.0, seed=0, jit_compile=jit_compile)
-        rng = np.random.default_rng(0)
-        for _ in range(1000):
-            self.agent.buffer.add(rng.normal(size=3), rng.uniform(-2, 2, 1), -1.0, rng.normal(size=3), False)
+        self.agent = filled_agent(seed=0, jit_compile=jit_compile)
         self.state = np.zeros(3, np.float32)
         self.agent.learn(1, 64), self.agent.learn(50, 64), self.agent.learn_and_act(self.state, 64)  # compile
 

@@ -45,6 +45,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 import numpy as np  # noqa: E402
 import tensorflow as tf  # noqa: E402
+from filled_agent import filled_agent  # noqa: E402
 
 from ddpg_tf import DDPGAgent  # noqa: E402
 
@@ -188,15 +189,6 @@ class PlainUpdate:
 
     def captured_variables(self) -> int:
         return len(self.learn.captured_inputs)
-
-
-def filled_agent(seed: int = 0) -> DDPGAgent:
-    """A Pendulum-sized agent whose buffer holds 1000 random transitions."""
-    agent = DDPGAgent(3, 1, 2.0, seed=seed)
-    rng = np.random.default_rng(seed)
-    for _ in range(1000):
-        agent.buffer.add(rng.normal(size=3), rng.uniform(-2, 2, 1), -1.0, rng.normal(size=3), False)
-    return agent
 
 
 def per_step_ms(call: Callable[[tf.Tensor], object], batches: tf.Tensor, calls: int) -> float:
