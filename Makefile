@@ -65,7 +65,7 @@ benchmark-results: install
 
 ## The README's learning table: seeds 0, 1, 2, 200 episodes each, 10 test episodes (about 10 minutes).
 learning-results: install
-	$(PY) benchmarks/learning.py --seeds 0 1 2 --json benchmarks/results/learning.json
+	$(PY) benchmarks/learning.py --seeds 0 1 2 3 4 --json benchmarks/results/learning.json
 
 ## The tutorial's first exercise as a sweep: learning rates, tau and noise, 3 seeds each (about 10 minutes).
 sweep: install

@@ -5,7 +5,7 @@ steps, batch 64, one update per step), then runs 10 noise-free test episodes on
 environment seeds it never trained on. Runs go one after the other, so the wall
 times are comparable.
 
-    python benchmarks/learning.py --seeds 0 1 2 --json benchmarks/results/learning.json
+    python benchmarks/learning.py --seeds 0 1 2 3 4 --json benchmarks/results/learning.json
 """
 
 from __future__ import annotations
@@ -54,7 +54,7 @@ def plot(runs: list[dict], path: Path) -> None:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
+    parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2, 3, 4])
     parser.add_argument("--episodes", type=int, default=200)
     parser.add_argument("--test-episodes", type=int, default=10)
     parser.add_argument("--update-every", type=int, default=1)
