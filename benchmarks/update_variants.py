@@ -24,7 +24,8 @@ Keras' Adam formula), so that only the way it is written differs:
 Every variant starts from the agent's weights and takes the same batches;
 ``tests/test_update_variants.py`` checks that each ends at the agent's weights (to within
 rounding), so the timings compare the same arithmetic. The variants and the agent are timed in turn, in
-rounds, at batch 64: single-step calls back to back, and calls of 50 steps.
+rounds, each round starting with the next one (so that none is always first), at batch
+64: single-step calls back to back, and calls of 50 steps.
 
     python benchmarks/update_variants.py --json benchmarks/results/update_variants.json
 """
@@ -221,8 +222,10 @@ def main() -> None:
         per_step_ms(call, one, 3), per_step_ms(call, fifty, 1)
 
     rounds: dict[str, list[dict[str, float]]] = {name: [] for name in contenders}
+    names = list(contenders)
     for r in range(args.rounds):
-        for name, call in contenders.items():
+        for name in names[r % len(names):] + names[: r % len(names)]:  # each round starts one later
+            call = contenders[name]
             rounds[name].append({"one_per_call_ms": per_step_ms(call, one, 300),
                                  "fifty_per_call_ms": per_step_ms(call, fifty, 10)})  # fmt: skip
         print(f"round {r + 1} of {args.rounds} done", flush=True)
