@@ -20,6 +20,11 @@ Keras' Adam formula), so that only the way it is written differs:
   step's ten large products, 99.75% unused (seen in XLA's optimised HLO). Here each part's
   gradient is its own product, so the unused one is dropped. The sums run in another
   order, so the numbers differ in the last bits (not bit for bit the agent's).
+* ``per-layer, XLA, action gradient from 32 kernel rows``: the same saving, with the
+  action's gradient taken from a product with the kernel's last 32 rows. On this machine
+  that sums exactly as the whole product does for the tutorial's 400-300 networks (found
+  by trying row counts: 1 to 16 and 64 differ, and so do 256-256 and 64-64 networks), so
+  this variant is bit for bit the agent's here.
 
 Every variant starts from the agent's weights and takes the same batches;
 ``tests/test_update_variants.py`` checks that each ends at the agent's weights (to within
@@ -51,7 +56,8 @@ from filled_agent import filled_agent  # noqa: E402
 from ddpg_tf import DDPGAgent  # noqa: E402
 
 BETA_1, BETA_2, EPSILON = 0.9, 0.999, 1e-7  # Keras' Adam defaults, which the agent uses
-VARIANTS = ("per-layer, XLA", "flat, XLA", "per-layer, graph, fused Adam", "per-layer, XLA, action gradient alone")
+VARIANTS = ("per-layer, XLA", "flat, XLA", "per-layer, graph, fused Adam", "per-layer, XLA, action gradient alone",
+            "per-layer, XLA, action gradient from 32 kernel rows")  # fmt: skip
 
 
 class Network:
@@ -84,28 +90,42 @@ def actor_forward(w: list[tf.Tensor], states: tf.Tensor, scale: tf.Tensor, offse
     return offset + scale * tf.tanh(x @ w[4] + w[5])
 
 
-def joined_product(features: tf.Tensor, actions: tf.Tensor, kernel: tf.Tensor) -> tf.Tensor:
-    """``concat([features, actions]) @ kernel``, with each input's gradient a product of its own."""
+def joined_product(features: tf.Tensor, actions: tf.Tensor, kernel: tf.Tensor, tail_rows: int | None) -> tf.Tensor:
+    """``concat([features, actions]) @ kernel``, with the actions' gradient a product of its own.
+
+    ``tail_rows=None``: each input's gradient from its own rows of the kernel. Otherwise the
+    features' gradient is what autodiff computes (the whole product, sliced) and the
+    actions' comes from the kernel's last ``tail_rows`` rows, sliced: with 32 rows, on this
+    machine and the tutorial's 400-300 networks, that sums exactly as the whole product does.
+    """
 
     @tf.custom_gradient
     def product(features: tf.Tensor, actions: tf.Tensor, kernel: tf.Tensor) -> tuple[tf.Tensor, Callable]:
         joined = tf.concat([features, actions], axis=-1)
-        n = features.shape[-1]
+        n, m = features.shape[-1], actions.shape[-1]
 
         def gradient(upstream: tf.Tensor) -> tuple[tf.Tensor, tf.Tensor, tf.Tensor]:
-            return (tf.matmul(upstream, kernel[:n], transpose_b=True),
-                    tf.matmul(upstream, kernel[n:], transpose_b=True),
-                    tf.matmul(joined, upstream, transpose_a=True))  # fmt: skip
+            kernel_gradient = tf.matmul(joined, upstream, transpose_a=True)
+            if tail_rows is None:
+                return (tf.matmul(upstream, kernel[:n], transpose_b=True),
+                        tf.matmul(upstream, kernel[n:], transpose_b=True), kernel_gradient)  # fmt: skip
+            features_gradient = tf.matmul(upstream, kernel, transpose_b=True)[:, :n]
+            actions_gradient = tf.matmul(upstream, kernel[-tail_rows:], transpose_b=True)[:, -m:]
+            return features_gradient, actions_gradient, kernel_gradient
 
         return joined @ kernel, gradient
 
     return product(features, actions, tf.convert_to_tensor(kernel))
 
 
-def critic_forward(w: list[tf.Tensor], states: tf.Tensor, actions: tf.Tensor, split_gradient: bool = False,
+def critic_forward(w: list[tf.Tensor], states: tf.Tensor, actions: tf.Tensor, split: str | None = None,
                    ) -> tf.Tensor:  # fmt: skip
+    """The critic; ``split``: None (autodiff), "own rows" or "32 rows" (``joined_product``'s two ways)."""
     x = tf.nn.relu(states @ w[0] + w[1])  # the action joins after the first layer, as in the agent
-    joined = joined_product(x, actions, w[2]) if split_gradient else tf.concat([x, actions], axis=-1) @ w[2]
+    if split is None:
+        joined = tf.concat([x, actions], axis=-1) @ w[2]
+    else:
+        joined = joined_product(x, actions, w[2], None if split == "own rows" else 32)
     x = tf.nn.relu(joined + w[3])
     return x @ w[4] + w[5]
 
@@ -145,7 +165,7 @@ class PlainUpdate:
             raise ValueError(f"unknown variant {variant!r}; choose from {VARIANTS}")
         flat = variant.startswith("flat")
         fused = variant.endswith("fused Adam")
-        self.split_gradient = variant.endswith("action gradient alone")
+        self.split = {"alone": "own rows", "rows": "32 rows"}.get(variant.split()[-1])
         self.networks = {name: Network(model.get_weights(), flat) for name, model in agent.networks().items()}
         self.actor_adam = Adam(self.networks["actor"], agent.config.actor_lr, fused)
         self.critic_adam = Adam(self.networks["critic"], agent.config.critic_lr, fused)
@@ -165,13 +185,13 @@ class PlainUpdate:
         targets = rewards + gamma * (1.0 - dones) * critic_forward(target_critic.matrices(), next_states, next_actions)
 
         with tf.GradientTape() as tape:
-            q_values = critic_forward(critic.matrices(), states, actions, self.split_gradient)
+            q_values = critic_forward(critic.matrices(), states, actions, self.split)
             critic_loss = tf.reduce_mean(tf.square(targets - q_values))
         self.critic_adam.apply(tape.gradient(critic_loss, critic.variables), critic.variables)
 
         with tf.GradientTape() as tape:
             chosen = actor_forward(actor.matrices(), states, self.scale, self.offset)
-            actor_loss = -tf.reduce_mean(critic_forward(critic.matrices(), states, chosen, self.split_gradient))
+            actor_loss = -tf.reduce_mean(critic_forward(critic.matrices(), states, chosen, self.split))
         self.actor_adam.apply(tape.gradient(actor_loss, actor.variables), actor.variables)
 
         for target, online in ((target_actor, actor), (target_critic, critic)):
@@ -190,6 +210,17 @@ class PlainUpdate:
 
     def captured_variables(self) -> int:
         return len(self.learn.captured_inputs)
+
+
+def bit_identical(variant: str, steps: int = 20) -> bool:
+    """Whether ``variant`` ends at exactly the agent's weights after ``steps`` steps on the same batches."""
+    agent = filled_agent(seed=3)
+    update = PlainUpdate(agent, variant)
+    rows = tf.constant(agent.buffer.sample_for_update(steps, 64).rows)
+    agent._compiled["learn"](rows, agent._rates())
+    update.learn(rows)
+    return all(np.array_equal(ours, theirs) for name, network in agent.networks().items()
+               for ours, theirs in zip(update.networks[name].values(), network.get_weights(), strict=True))  # fmt: skip
 
 
 def per_step_ms(call: Callable[[tf.Tensor], object], batches: tf.Tensor, calls: int) -> float:
@@ -230,14 +261,18 @@ def main() -> None:
                                  "fifty_per_call_ms": per_step_ms(call, fifty, 10)})  # fmt: skip
         print(f"round {r + 1} of {args.rounds} done", flush=True)
 
-    print(f"{'':32s} {'captured variables':>18s} {'1 step per call':>16s} {'50 per call, per step':>22s}")
+    identical = {name: True for name in contenders}
+    identical.update({variant: bit_identical(variant) for variant in VARIANTS})
+    print(f"{'':52s} {'variables':>9s} {'1 step per call':>16s} {'50 per call, per step':>22s}  bit for bit")
     results = []
     for name, timings in rounds.items():
         best_one = min(t["one_per_call_ms"] for t in timings)
         best_fifty = min(t["fifty_per_call_ms"] for t in timings)
-        print(f"{name:32s} {captured[name]:18d} {best_one:13.2f} ms {best_fifty:19.2f} ms")
+        same = "yes" if identical[name] else "no"
+        print(f"{name:52s} {captured[name]:9d} {best_one:13.2f} ms {best_fifty:19.2f} ms  {same}")
         results.append({"variant": name, "captured_variables": captured[name], "best_one_per_call_ms": best_one,
-                        "best_fifty_per_call_ms": best_fifty, "rounds": timings})  # fmt: skip
+                        "best_fifty_per_call_ms": best_fifty, "bit_identical_to_agent_after_20_steps": identical[name],
+                        "rounds": timings})  # fmt: skip
     if args.json:
         args.json.parent.mkdir(parents=True, exist_ok=True)
         machine = f"{platform.machine()}, {os.cpu_count()} cores, TensorFlow {tf.__version__}"
