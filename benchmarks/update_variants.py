@@ -1,13 +1,13 @@
 """Other ways to write the gradient step, timed beside the agent's own in one process.
 
-Issue 12 lists candidates for a faster step. Three are written here in plain TensorFlow,
-each the agent's DDPG step exactly (the tutorial's networks, learning rates, gamma and tau,
+Issue 12 lists candidates for a faster step. Five variants are written here in plain
+TensorFlow, each the agent's DDPG step exactly (the tutorial's networks, learning rates, gamma and tau,
 Keras' Adam formula), so that only the way it is written differs:
 
 * ``per-layer, XLA``: one variable per kernel and per bias, as Keras keeps them, compiled
   with XLA like the agent's update. The control: what Keras' layers and optimizer cost.
-* ``flat, XLA``: one variable per network and per Adam moment (11 captured variables
-  instead of 51), cut into the layers' matrices inside the step. Fewer variables for every
+* ``flat, XLA``: one variable per network and per Adam moment (13 captured variables
+  instead of 53), cut into the layers' matrices inside the step. Fewer variables for every
   call to hand over, and Adam and the soft updates as one pass per network.
 * ``per-layer, graph, fused Adam``: no XLA, so the products are oneDNN's (twice XLA's rate
   on two cores, ``benchmarks/matmul_options.py``), and Adam as TensorFlow's one-kernel
@@ -28,9 +28,9 @@ Keras' Adam formula), so that only the way it is written differs:
 
 Every variant starts from the agent's weights and takes the same batches;
 ``tests/test_update_variants.py`` checks that each ends at the agent's weights (to within
-rounding), so the timings compare the same arithmetic. The variants and the agent are timed in turn, in
-rounds, each round starting with the next one (so that none is always first), at batch
-64: single-step calls back to back, and calls of 50 steps.
+rounding), so the timings compare the same arithmetic. The variants and the agent are
+timed in turn, in rounds, each round starting with the next one (so that none is always
+first), at batch 64: single-step calls back to back, and calls of 50 steps.
 
     python benchmarks/update_variants.py --json benchmarks/results/update_variants.json
 """
@@ -44,6 +44,7 @@ import platform
 import sys
 import time
 from collections.abc import Callable
+from functools import partial
 from pathlib import Path
 
 os.environ.setdefault("TF_CPP_MIN_LOG_LEVEL", "2")
@@ -72,12 +73,11 @@ class Network:
         else:
             self.variables = [tf.Variable(v) for v in values]
 
-    def matrices(self, variables: list[tf.Tensor] | None = None) -> list[tf.Tensor]:
-        """The layers' kernels and biases, read from ``variables`` (default: this network's own)."""
-        variables = self.variables if variables is None else variables
+    def matrices(self) -> list[tf.Tensor]:
+        """The layers' kernels and biases, in order."""
         if not self.flat:
-            return list(variables)
-        parts = tf.split(variables[0], self.sizes)
+            return list(self.variables)
+        parts = tf.split(self.variables[0], self.sizes)
         return [tf.reshape(part, shape) for part, shape in zip(parts, self.shapes)]
 
     def values(self) -> list[np.ndarray]:
@@ -118,15 +118,23 @@ def joined_product(features: tf.Tensor, actions: tf.Tensor, kernel: tf.Tensor, t
     return product(features, actions, tf.convert_to_tensor(kernel))
 
 
-def critic_forward(w: list[tf.Tensor], states: tf.Tensor, actions: tf.Tensor, split: str | None = None,
-                   ) -> tf.Tensor:  # fmt: skip
-    """The critic; ``split``: None (autodiff), "own rows" or "32 rows" (``joined_product``'s two ways)."""
+def autodiff_joined_product(features: tf.Tensor, actions: tf.Tensor, kernel: tf.Tensor) -> tf.Tensor:
+    """``concat([features, actions]) @ kernel`` as the agent computes it, differentiated by autodiff."""
+    return tf.concat([features, actions], axis=-1) @ kernel
+
+
+JoinedProduct = Callable[[tf.Tensor, tf.Tensor, tf.Tensor], tf.Tensor]
+# How each variant multiplies the critic's joined input (the rest use autodiff_joined_product).
+JOINED_PRODUCTS: dict[str, JoinedProduct] = {
+    "per-layer, XLA, action gradient alone": partial(joined_product, tail_rows=None),
+    "per-layer, XLA, action gradient from 32 kernel rows": partial(joined_product, tail_rows=32),
+}
+
+
+def critic_forward(w: list[tf.Tensor], states: tf.Tensor, actions: tf.Tensor,
+                   joined: JoinedProduct = autodiff_joined_product) -> tf.Tensor:  # fmt: skip
     x = tf.nn.relu(states @ w[0] + w[1])  # the action joins after the first layer, as in the agent
-    if split is None:
-        joined = tf.concat([x, actions], axis=-1) @ w[2]
-    else:
-        joined = joined_product(x, actions, w[2], None if split == "own rows" else 32)
-    x = tf.nn.relu(joined + w[3])
+    x = tf.nn.relu(joined(x, actions, w[2]) + w[3])
     return x @ w[4] + w[5]
 
 
@@ -165,11 +173,11 @@ class PlainUpdate:
             raise ValueError(f"unknown variant {variant!r}; choose from {VARIANTS}")
         flat = variant.startswith("flat")
         fused = variant.endswith("fused Adam")
-        self.split = {"alone": "own rows", "rows": "32 rows"}.get(variant.split()[-1])
+        self.joined = JOINED_PRODUCTS.get(variant, autodiff_joined_product)
         self.networks = {name: Network(model.get_weights(), flat) for name, model in agent.networks().items()}
         self.actor_adam = Adam(self.networks["actor"], agent.config.actor_lr, fused)
         self.critic_adam = Adam(self.networks["critic"], agent.config.critic_lr, fused)
-        self.columns = agent.buffer.columns
+        self.fields = agent.buffer.split  # packed rows -> states, actions, rewards, next states, dones
         self.scale, self.offset = agent.actor._scale, agent.actor._offset
         self.rates = tf.constant([agent.gamma, agent.tau], tf.float32)
         learn = tf.function(self._learn, jit_compile=not variant.endswith("fused Adam"))
@@ -177,21 +185,20 @@ class PlainUpdate:
 
     def _step(self, rows: tf.Tensor) -> tuple[tf.Tensor, tf.Tensor]:
         gamma, tau = self.rates[0], self.rates[1]
-        fields = ("states", "actions", "rewards", "next_states", "dones")
-        states, actions, rewards, next_states, dones = (rows[:, self.columns[name]] for name in fields)
+        states, actions, rewards, next_states, dones = self.fields(rows)
         actor, critic = self.networks["actor"], self.networks["critic"]
         target_actor, target_critic = self.networks["target_actor"], self.networks["target_critic"]
         next_actions = actor_forward(target_actor.matrices(), next_states, self.scale, self.offset)
         targets = rewards + gamma * (1.0 - dones) * critic_forward(target_critic.matrices(), next_states, next_actions)
 
         with tf.GradientTape() as tape:
-            q_values = critic_forward(critic.matrices(), states, actions, self.split)
+            q_values = critic_forward(critic.matrices(), states, actions, self.joined)
             critic_loss = tf.reduce_mean(tf.square(targets - q_values))
         self.critic_adam.apply(tape.gradient(critic_loss, critic.variables), critic.variables)
 
         with tf.GradientTape() as tape:
             chosen = actor_forward(actor.matrices(), states, self.scale, self.offset)
-            actor_loss = -tf.reduce_mean(critic_forward(critic.matrices(), states, chosen, self.split))
+            actor_loss = -tf.reduce_mean(critic_forward(critic.matrices(), states, chosen, self.joined))
         self.actor_adam.apply(tape.gradient(actor_loss, actor.variables), actor.variables)
 
         for target, online in ((target_actor, actor), (target_critic, critic)):
