@@ -8,17 +8,14 @@ import gymnasium as gym
 import numpy as np
 import pytest
 import tensorflow as tf
+from helpers import agent_with_transitions
 
 import ddpg_tf.training as training
 from ddpg_tf import DDPGAgent, train
 
 
-def filled_agent(**options) -> DDPGAgent:
-    agent = DDPGAgent(3, 1, 2.0, seed=0, **options)
-    rng = np.random.default_rng(0)
-    for _ in range(200):
-        agent.buffer.add(rng.normal(size=3), rng.uniform(-2, 2, 1), -1.0, rng.normal(size=3), False)
-    return agent
+def filled_agent() -> DDPGAgent:
+    return agent_with_transitions(200, hidden_units=(400, 300))  # the tutorial's networks
 
 
 def weights(agent: DDPGAgent) -> list[np.ndarray]:
