@@ -33,6 +33,7 @@ from ddpg_tf.persistence import load_agent, restore_agent, save_agent
 from ddpg_tf.prioritized_replay import PrioritizedReplayBuffer
 from ddpg_tf.replay_buffer import ReplayBuffer
 from ddpg_tf.seeding import seed_sequence
+from ddpg_tf.staging import InputStaging
 
 NETWORKS = ("actor", "critic", "target_actor", "target_critic")
 
@@ -184,6 +185,7 @@ class DDPGAgent:
         if isinstance(self.noise, ParameterNoise):
             self.noise.bind(self.actor, self._new_actor)  # explores with a perturbed copy, redrawn each episode
         self._compiled = CompiledFunctions(self._compiled_table(), config.jit_compile)
+        self._inputs = InputStaging()  # the calls' input tensors, refilled in place (ddpg_tf/staging.py)
         self._last_actor_loss = float("nan")
         self._rates_key: tuple[float, float] | None = None  # the (gamma, tau) that _rates_tensor holds
         self._rates_tensor: tf.Tensor | None = None
@@ -267,7 +269,7 @@ class DDPGAgent:
         state = as_vector(state, self.state_dim, "state")
         perturbed = add_noise and self.perturbed_actor is not None
         policy = self._compiled["perturbed_policy" if perturbed else "policy"]
-        return self._finish_action(policy(tf.constant(state[None])).numpy()[0], add_noise)
+        return self._finish_action(policy(self._inputs.tensor_of(state[None])).numpy()[0], add_noise)
 
     def policy_snapshot(self, add_noise: bool = True) -> Callable[[Any], np.ndarray]:
         """``get_action`` as a numpy function of the state, frozen at the current weights.
@@ -306,11 +308,11 @@ class DDPGAgent:
             return None
         batches = self.buffer.sample_for_update(num_updates, batch_size)
         if batches.weights is None:
-            critic_loss, actor_loss = self._compiled["learn"](tf.constant(batches.rows), self._rates())
+            critic_loss, actor_loss = self._compiled["learn"](self._inputs.tensor_of(batches.rows), self._rates())
         else:  # the buffer weights the update and wants the TD errors back
             learn = self._compiled["learn_weighted"]
-            critic_loss, actor_loss, td_errors = learn(tf.constant(batches.rows), self._rates(),
-                                                       tf.constant(batches.weights))  # fmt: skip
+            critic_loss, actor_loss, td_errors = learn(self._inputs.tensor_of(batches.rows), self._rates(),
+                                                       self._inputs.tensor_of(batches.weights))  # fmt: skip
             self.buffer.update_priorities(batches.indices, td_errors.numpy())
         return self._losses(critic_loss, actor_loss)
 
@@ -330,9 +332,10 @@ class DDPGAgent:
         state = as_vector(next_state, self.state_dim, "next_state")[None]
         if self.buffer.size() < batch_size or self.config.prioritized_replay or self.perturbed_actor is not None:
             losses = self.learn(1, batch_size)  # None while the buffer holds less than a batch
-            return losses, self._compiled["policy"](tf.constant(state)).numpy()[0]
-        rows = tf.constant(self.buffer.sample_for_update(1, batch_size).rows)
-        critic_loss, actor_loss, action = self._compiled["learn_and_act"](rows, self._rates(), tf.constant(state))
+            return losses, self._compiled["policy"](self._inputs.tensor_of(state)).numpy()[0]
+        rows = self._inputs.tensor_of(self.buffer.sample_for_update(1, batch_size).rows)
+        learn_and_act = self._compiled["learn_and_act"]
+        critic_loss, actor_loss, action = learn_and_act(rows, self._rates(), self._inputs.tensor_of(state))
         return self._losses(critic_loss, actor_loss), action.numpy()[0]
 
     def explore(self, action: np.ndarray) -> np.ndarray:

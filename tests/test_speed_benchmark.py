@@ -7,6 +7,7 @@ import gymnasium as gym
 import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "benchmarks"))
+import input_staging  # noqa: E402
 import profile_step  # noqa: E402
 import speed  # noqa: E402
 
@@ -84,3 +85,16 @@ def test_interleaved_rounds_start_with_the_next_setting_and_keep_every_round():
     assert calls == ["a", "b", "c", "b", "c", "a", "c", "a", "b"]  # none is always first
     assert timed["a"]["rounds"] == [1.0, 6.0, 8.0] and timed["a"]["best"] == 8.0
     assert speed.interleaved({"a": measure("a", 0.0)}, rounds=2, best=min)["a"]["best"] == 10.0
+
+
+def test_input_staging_times_each_case_in_turn_and_in_blocks_after_a_warm_up():
+    order = []
+    calls = {"a": lambda: order.append("a"), "b": lambda: order.append("b")}
+    timed = input_staging.in_turn(calls, calls_each=5, warmup=2)
+    assert order == ["a", "b"] * 7  # one call each in turn, warm-up included
+    assert {name: t["calls"] for name, t in timed.items()} == {"a": 5, "b": 5}
+    order.clear()
+    blocked = input_staging.in_blocks(calls, blocks_each=2, block=12)
+    assert order == ["a"] * 12 + ["b"] * 12 + ["a"] * 12 + ["b"] * 12  # blocks alternate
+    assert {name: t["calls"] for name, t in blocked.items()} == {"a": 4, "b": 4}  # 10 of each block untimed
+    assert all(t["median_ms"] >= 0 for t in blocked.values())
