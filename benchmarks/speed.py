@@ -8,7 +8,7 @@ batch), so it counts steady training steps, the ones that make up a 200-episode 
     python benchmarks/speed.py
     python benchmarks/speed.py --sb3 --time-to-learn --scaling --rounds 5 --json benchmarks/results/speed.json
 
-(the second, the README's stored run, took 12.5 minutes on 2 cores). Each of our settings
+(the second, the README's stored run, took about 12 minutes on 2 cores). Each of our settings
 is timed with the tutorial's arithmetic and with ``split_action_gradient=True``.
 
 ``--sb3`` adds Stable-Baselines3's DDPG (``pip install -r benchmarks/requirements-sb3.txt``),

@@ -320,8 +320,8 @@ class DDPGAgent:
         """``update(batch_size)``, then the updated actor's noise-free action at ``next_state``, in one call.
 
         The tutorial's loop asks for an action right after every update; doing both in
-        one compiled call saves one TensorFlow call per environment step: 392.2 against
-        352.2 env steps/s in benchmarks/results/speed.json (2 per cent in an earlier run).
+        one compiled call saves one TensorFlow call per environment step: 409.5 against
+        379.5 env steps/s in benchmarks/results/speed.json (11 and 2 per cent in earlier runs).
         ``explore(action)`` then adds the noise ``get_action`` would have added, so a loop
         that uses it draws the same noise.
         Before the buffer holds a batch there is no update: the action comes alone.

@@ -164,8 +164,8 @@ def _joined_dense(dense: keras.layers.Dense, features: tf.Tensor, actions: tf.Te
     features + actions) product and slices it. The actor's step needs only the actions'
     slice (one column of 401 in the tutorial's critic), but XLA keeps the whole product,
     15.6 of the step's 156 MFLOP. Here the actions' part is multiplied on its own, so a step
-    that uses only it skips the rest: 1.44 against 1.27 ms per grouped step and 2.42
-    against 2.21 ms per single-step call in ``benchmarks/results/speed.txt``. The forward
+    that uses only it skips the rest: 1.39 against 1.24 ms per grouped step and 2.30
+    against 2.07 ms per single-step call in ``benchmarks/results/speed.txt``. The forward
     pass, the kernel's gradient and the features' gradient are autodiff's own operations,
     so the critic's step is bit for bit the default's; the actions' gradient is summed in
     another order, which changes the actor's updates in the last bits.
