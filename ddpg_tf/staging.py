@@ -96,18 +96,18 @@ class InputStaging:
         key = (values.shape, values.dtype.str)
         staged = self._staged.get(key)
         if staged is None:
-            staged = self._new(values.shape, values.dtype)
+            staged = self._new(key)
             if staged is None:
                 return tf.constant(values)
         np.copyto(staged.array, values)
         return staged.tensor
 
-    def _new(self, shape: tuple[int, ...], dtype: Any) -> StagedTensor | None:
-        staged = StagedTensor(shape, dtype)
+    def _new(self, key: tuple[tuple[int, ...], str]) -> StagedTensor | None:
+        staged = StagedTensor(*key)
         if not staged.sees_writes():  # a TensorFlow that copies at DLPack import: stage nothing
             self.enabled = False
             return None
         if len(self._staged) >= MAX_SHAPES:
             self._staged.pop(next(iter(self._staged)))
-        self._staged[(shape, np.dtype(dtype).str)] = staged
+        self._staged[key] = staged
         return staged
