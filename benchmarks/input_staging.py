@@ -23,6 +23,7 @@ calls back to back (as ``speed.py`` times them).
 from __future__ import annotations
 
 import argparse
+import itertools
 import json
 import os
 import platform
@@ -86,7 +87,7 @@ def new_tensor_costs(calls_each: int) -> dict[str, dict[str, float]]:
     batch = agent.buffer.sample_for_update(1, 64).rows
     same = tf.constant(batch)
     prebuilt = [tf.constant(agent.buffer.sample_for_update(1, 64).rows) for _ in range(100)]
-    turn = iter(range(10**9))
+    turn = itertools.count()
     learn(same, rates)
     cases = {
         "the same tensor every call": lambda: learn(same, rates),
