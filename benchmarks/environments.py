@@ -30,6 +30,7 @@ from matplotlib.figure import Figure  # noqa: E402
 
 from ddpg_tf import moving_average  # noqa: E402
 from ddpg_tf.evaluation import train_and_test  # noqa: E402
+from ddpg_tf.runner import run_jobs  # noqa: E402
 
 # Common to every run: 50 gradient steps every 50 environment steps (as many updates
 # as the tutorial's one-per-step, in one compiled call), batch 64, the tutorial's
@@ -185,6 +186,7 @@ def main() -> None:
     parser.add_argument("--test-episodes", type=int, default=10)
     parser.add_argument("--json", type=Path, default=Path("benchmarks/results/environments.json"))
     parser.add_argument("--table", action="store_true", help="only redraw the table and plot from --json")
+    parser.add_argument("--workers", type=int, default=None, help="runs side by side (default: one per core)")
     parser.add_argument("--redo", action="store_true",
                         help="run the chosen runs again even if finished (the old test means are printed)")
     args = parser.parse_args()
@@ -200,15 +202,19 @@ def main() -> None:
             print(f"redoing {old['env']}, {algorithm_of(old)}, seed {old['seed']}: it tested {old['test_mean']:.1f}")
             results["runs"].remove(old)
     done = {(r["env"], algorithm_of(r), r["seed"]) for r in results["runs"]}
-    for env_id, algorithm, seed in todo:
-        if (env_id, algorithm, seed) in done:
-            continue
-        print(f"--- {env_id}, {algorithm}, seed {seed}, {SETTINGS[env_id]['steps']} steps ---", flush=True)
-        outcome = run(env_id, seed, args.test_episodes, algorithm)
-        print(f"test mean {outcome['test_mean']:.1f} after {outcome['train_seconds']:.0f} s", flush=True)
+    jobs = [{"env_id": env_id, "seed": seed, "test_episodes": args.test_episodes, "algorithm": algorithm}
+            for env_id, algorithm, seed in todo if (env_id, algorithm, seed) not in done]  # fmt: skip
+
+    def keep(i: int, outcome: dict[str, Any]) -> None:  # as each run finishes, so a stopped benchmark goes on
+        print(f"{outcome['env']}, {outcome['algorithm']}, seed {outcome['seed']}: test mean "
+              f"{outcome['test_mean']:.1f} after {outcome['train_seconds']:.0f} s", flush=True)  # fmt: skip
         results["runs"].append(outcome)
         args.json.parent.mkdir(parents=True, exist_ok=True)
         args.json.write_text(json.dumps(results, indent=1))
+
+    if jobs:  # side by side, one core and one TensorFlow thread per run (ddpg_tf.runner)
+        print(f"{len(jobs)} runs on {args.workers or 'one per core'} workers", flush=True)
+        run_jobs(run, jobs, workers=args.workers, on_result=keep)
     args.json.write_text(json.dumps(results, indent=1))
     plot(results["runs"], args.json.with_suffix(".png"))
     print(table(results["runs"]))

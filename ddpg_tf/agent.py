@@ -109,7 +109,8 @@ class DDPGAgent(Persistence):
         return build_actor(actor, self.state_dim)
 
     def _new_critic(self) -> Critic:
-        critic = Critic(self.config.hidden_units, self.config.layer_norm, self.config.final_layer_init)
+        config = self.config
+        critic = Critic(config.hidden_units, config.layer_norm, config.final_layer_init, config.critic_action_layer)
         return build_critic(critic, self.state_dim, self.action_dim)
 
     def _build_extra_networks(self) -> None:
@@ -166,20 +167,24 @@ class DDPGAgent(Persistence):
             action = self._policy(states).numpy()[0]
         return np.clip(action, self.action_low, self.action_high).astype(np.float32)
 
-    def start_training(self, update_every: int) -> None:
+    def start_training(self, update_every: int | str) -> None:
         """Called by ``train`` before its first step: nothing to prepare here (``ddpg_tf.fast``'s agents use it)."""
 
     # --- learning ---
     def update(self, batch_size: int = 64, steps: int = 1) -> tuple[float, float] | None:
         """``steps`` gradient steps, each on its own sampled batch, in one compiled call.
 
-        Does nothing and returns ``None`` until the buffer holds ``batch_size`` transitions;
-        then the mean ``(critic_loss, actor_loss)`` of the steps.
+        Does nothing and returns ``None`` until ``ready_to_learn``; then the mean
+        ``(critic_loss, actor_loss)`` of the steps.
         """
-        if self.buffer.size() < batch_size:
+        if not self.ready_to_learn(batch_size):
             return None
         batches = self.buffer.sample_batches(steps, batch_size)
         return self._report(self._train_steps(batches.packed()))
+
+    def ready_to_learn(self, batch_size: int) -> bool:
+        """A batch is held, and at least ``learning_starts`` transitions (the zoo's wait before learning)."""
+        return self.buffer.size() >= max(batch_size, self.config.learning_starts)
 
     def train_step(self, batch: Batch) -> Losses:
         """One DDPG step on a batch: critic, then actor, then the target networks."""

@@ -30,6 +30,11 @@ def _count(minimum: int) -> Callable[[str], int]:
     return parse
 
 
+def _rhythm(text: str) -> int | str:
+    """An argparse type for ``--update-every``: a count of steps, or ``episode``."""
+    return "episode" if text == "episode" else _count(1)(text)
+
+
 def _add_hyperparameter_flags(parser: argparse.ArgumentParser) -> None:
     """One flag per ``Hyperparameters`` field (the seed is the command's own --seed), with its meaning and default."""
     group = parser.add_argument_group("agent hyperparameters (DDPGAgent keyword arguments)")
@@ -71,8 +76,9 @@ def _parser() -> argparse.ArgumentParser:
     train.add_argument("--max-steps", type=_count(1), default=None,
                        help="steps per episode at most (default: the environment's time limit, 200 for Pendulum)")
     train.add_argument("--batch-size", type=_count(1), default=64, help="minibatch size (default: 64)")
-    train.add_argument("--update-every", type=_count(1), default=1,
-                       help="do N gradient steps every N env steps in one call (default: 1, the tutorial's)")
+    train.add_argument("--update-every", type=_rhythm, default=1,
+                       help="do N gradient steps every N env steps in one call (default: 1, the tutorial's); "
+                            "episode: after each episode, as many as it had steps")
     train.add_argument("--core", action="store_true",
                        help="train the readable agent of ddpg_tf/agent.py (or td3.py) instead of its fast twin "
                             "of ddpg_tf/fast/, which gives the same losses and weights faster (default: fast)")
@@ -114,6 +120,9 @@ def _parser() -> argparse.ArgumentParser:
     sweep.add_argument("--update-every", type=_count(1), default=50, help="gradient steps per call (default: 50)")
     sweep.add_argument("--engine", choices=["local", "ray"], default="local",
                        help="local: trial after trial here; ray: Ray Tune (pip install -r requirements-ray.txt)")
+    sweep.add_argument("--workers", type=_count(1), default=None,
+                       help="local: run trials side by side in N processes, one core and one TensorFlow thread each "
+                            "(default: one after the other in this process)")
     sweep.add_argument("--address", default=None,
                        help="Ray cluster to join, e.g. auto or ray://head:10001 (default: start Ray here)")
     sweep.add_argument("--cpus-per-trial", type=_count(1), default=1, help="cores Ray gives each trial (default: 1)")
@@ -235,7 +244,7 @@ def _run_sweep(args: argparse.Namespace) -> None:
 
         records = tune_sweep(values, args.seeds, address=args.address, cpus_per_trial=args.cpus_per_trial, **settings)
     else:
-        records = sweep(values, args.seeds, **settings)
+        records = sweep(values, args.seeds, workers=args.workers, **settings)
     args.out.mkdir(parents=True, exist_ok=True)
     (args.out / "sweep.json").write_text(json.dumps({"settings": settings, "engine": args.engine,
                                                      "records": records}, indent=1) + "\n")  # fmt: skip

@@ -6,6 +6,8 @@ results across environments), so that they all measure the same thing the same w
 
 from __future__ import annotations
 
+import json
+import os
 import time
 from collections.abc import Mapping, Sequence
 from typing import Any
@@ -32,6 +34,60 @@ class Timed(Callback):
         self.callback.on_train_end(interrupted)
 
 
+class RunState(Callback):
+    """What ``train_and_test`` measured in the sittings before a resume, kept beside the checkpoint.
+
+    Written after every episode (``recorder``); read back cut to the checkpoint's episodes,
+    since the checkpoint is written every few episodes and a resumed run restarts from it.
+    """
+
+    FILE = "run_state.json"
+
+    def __init__(self, folder: str | os.PathLike) -> None:
+        self.path = os.path.join(folder, self.FILE)
+        self.curve_steps: list[int] = []
+        self.evaluations: list[dict[str, Any]] = []
+        self.probes: list[dict[str, Any]] = []
+        self.train_seconds: list[float] = []  # cumulative, after each episode
+        self.measure_seconds: list[float] = []
+        progress = os.path.join(folder, "latest", "progress.json")
+        if os.path.exists(progress) and os.path.exists(self.path):
+            with open(progress) as file:
+                episodes = len(json.load(file)["rewards"])
+            with open(self.path) as file:
+                state = json.load(file)
+            self.curve_steps = state["curve_steps"][:episodes]
+            self.evaluations = [record for record in state["evaluations"] if record["episode"] < episodes]
+            self.probes = [record for record in state["probes"] if record["episode"] < episodes]
+            self.train_seconds = state["train_seconds"][:episodes]
+            self.measure_seconds = state["measure_seconds"][:episodes]
+
+    def seconds_before(self) -> tuple[float, float]:
+        """Training and measuring seconds of the earlier sittings, up to the checkpoint."""
+        return (self.train_seconds[-1], self.measure_seconds[-1]) if self.train_seconds else (0.0, 0.0)
+
+    def recorder(self, curve_steps: list[int], evaluation: Any, probe: Any, measurements: list[Callback]) -> Callback:
+        """The callback that writes the state after each episode (put it after the measurements)."""
+        state, start = self, time.perf_counter()
+        trained_before, measured_before = self.seconds_before()
+
+        class Recorder(Callback):
+            def on_episode_end(self, episode: int, reward: float, info: dict[str, Any]) -> None:
+                measured = sum(m.seconds for m in measurements if isinstance(m, Timed))
+                state.train_seconds.append(trained_before + time.perf_counter() - start - measured)
+                state.measure_seconds.append(measured_before + measured)
+                record = {"curve_steps": curve_steps, "train_seconds": state.train_seconds,
+                          "measure_seconds": state.measure_seconds,
+                          "evaluations": evaluation.records if evaluation is not None else [],
+                          "probes": probe.records if probe is not None else []}  # fmt: skip
+                os.makedirs(os.path.dirname(state.path), exist_ok=True)
+                with open(state.path + ".tmp", "w") as file:
+                    json.dump(record, file)
+                os.replace(state.path + ".tmp", state.path)
+
+        return Recorder()
+
+
 def train_and_test(
     env_id: str,
     seed: int,
@@ -50,6 +106,8 @@ def train_and_test(
     probe_seeds: Sequence[int] = range(60_000, 60_005),
     probe_horizon: int = 1000,
     fast: bool = True,
+    checkpoint_dir: str | os.PathLike | None = None,
+    checkpoint_every: int = 10,
 ) -> dict[str, Any]:
     """Train ``make_agent(env, fast, seed=seed, **hyperparameters)``, then test it.
 
@@ -68,6 +126,9 @@ def train_and_test(
         start states of ``probe_seeds`` (``bias.BiasProbe``, rollouts of ``probe_horizon``
         steps); ``None``: none.
     :param fast: train the ``ddpg_tf.fast`` twin of the agent (same updates, faster).
+    :param checkpoint_dir: checkpoint the run there every ``checkpoint_every`` episodes and
+        resume from it when called again (``train(..., resume=True)``); the curve, times and
+        records of the earlier sittings are kept beside it in ``run_state.json``.
     :return: ``final_return`` (mean test return), ``test_rewards``, ``train_rewards``,
         ``curve_steps`` (environment steps after each training episode), ``train_seconds``
         (the run without its evaluations and probes), ``evaluations`` and ``probes`` (their
@@ -100,12 +161,24 @@ def train_and_test(
     if probe_every is not None:
         probe = BiasProbe(agent, env_id, probe_every, probe_seeds, probe_horizon, env_kwargs)
         measurements.append(Timed(probe))
+    earlier = RunState(checkpoint_dir) if checkpoint_dir is not None else None
+    trained_before, measured_before = earlier.seconds_before() if earlier is not None else (0.0, 0.0)
+    if earlier is not None:  # a resumed run: what its earlier sittings measured, up to its checkpoint
+        curve_steps[:] = earlier.curve_steps
+        if evaluation is not None:
+            evaluation.records[:] = earlier.evaluations
+        if probe is not None:
+            probe.records[:] = earlier.probes
+        measurements.append(earlier.recorder(curve_steps, evaluation, probe, measurements))
     start = time.perf_counter()
     history = train(agent, env, 10**9 if episodes is None else episodes, batch_size=batch_size, seed=seed,
                     update_every=update_every, warmup_steps=warmup_steps, max_total_steps=max_total_steps,
-                    on_episode_end=remember_steps, callbacks=measurements, verbose=False)  # fmt: skip
-    measure_seconds = sum(m.seconds for m in measurements)
+                    on_episode_end=remember_steps, callbacks=measurements, verbose=False,
+                    checkpoint_dir=checkpoint_dir, checkpoint_every=checkpoint_every,
+                    resume=checkpoint_dir is not None)  # fmt: skip
+    measure_seconds = sum(m.seconds for m in measurements if isinstance(m, Timed))
     seconds = time.perf_counter() - start - measure_seconds
+    seconds, measure_seconds = seconds + trained_before, measure_seconds + measured_before
     tests = test_agent(agent, env, test_episodes, seed=TEST_SEED_OFFSET + seed, verbose=False)
     env.close()
     if evaluation is not None:

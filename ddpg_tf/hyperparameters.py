@@ -43,7 +43,12 @@ class Hyperparameters:
     noise_decay: float = _field(1.0, "noise scale multiplied by this after every episode, in (0, 1]; 1: constant")
     min_noise_stddev: float = _field(0.0, "floor the decaying noise scale never goes below")
     buffer_capacity: int = _field(100000, "replay buffer size in transitions; the oldest are overwritten")
+    learning_starts: int = _field(0, "no gradient step before the buffer has received this many transitions "
+                                  "(rl-baselines3-zoo: 10000); 0: from the first full batch, the tutorial's")  # fmt: skip
     hidden_units: tuple[int, ...] = _field((400, 300), "hidden layer widths of actor and critic (tutorial: 400 300)")
+    critic_action_layer: int = _field(1, "where the action enters the critic: 1 after its first hidden layer "
+                                      "(the tutorial's and the DDPG paper's), 0 at its input beside the state "
+                                      "(the TD3 paper's and Stable-Baselines3's)")  # fmt: skip
     layer_norm: bool = _field(False, "layer normalisation after each hidden Dense layer (Ba et al. 2016)")
     final_layer_init: float | None = _field(None, "weights and biases of the actor's and the critic's output layers "
                                             "drawn from U(-w, w) (the DDPG paper: 0.003); None: Keras' default "
@@ -92,6 +97,14 @@ class Hyperparameters:
             problems.append(f"buffer_capacity must be >= 1, got {self.buffer_capacity}")
         if not self.hidden_units or min(self.hidden_units) < 1:
             problems.append(f"hidden_units needs at least one positive width, got {self.hidden_units}")
+        if int(self.critic_action_layer) != self.critic_action_layer or not (
+            0 <= self.critic_action_layer <= len(self.hidden_units)
+        ):
+            problems.append(f"critic_action_layer must be a whole number from 0 (the input) to {len(self.hidden_units)} "
+                            f"(after the last hidden layer), got {self.critic_action_layer}")  # fmt: skip
+        if int(self.learning_starts) != self.learning_starts or not 0 <= self.learning_starts <= self.buffer_capacity:
+            problems.append(f"learning_starts must be a whole number from 0 to buffer_capacity ({self.buffer_capacity}), "
+                            f"got {self.learning_starts}")  # fmt: skip
         if not (0.0 <= self.per_alpha <= 1.0 and 0.0 <= self.per_beta <= 1.0):
             problems.append(f"per_alpha and per_beta must be in [0, 1], got {self.per_alpha}, {self.per_beta}")
         if self.final_layer_init is not None and not self.final_layer_init > 0:

@@ -110,25 +110,27 @@ class Actor(keras.Model):
 class Critic(keras.Model):
     """Action-value function Q(state, action), called as ``critic(states, actions)``.
 
-    As in the tutorial (and the DDPG paper) the action joins after the first layer.
+    As in the tutorial (and the DDPG paper) the action joins after the first layer by
+    default; the TD3 paper and Stable-Baselines3 feed it at the input (``action_layer=0``).
 
-    :param hidden_units: hidden layer widths; the first sees the state alone, the rest
-        the state features and the action together (the tutorial's 400, 300).
+    :param hidden_units: hidden layer widths (the tutorial's 400, 300).
     :param layer_norm: layer normalisation between each hidden Dense layer and its ReLU.
     :param final_layer_init: output layer weights and biases from U(-w, w); ``None``: Keras' default.
+    :param action_layer: how many hidden layers see the state alone before the action joins.
     """
 
     def __init__(self, hidden_units: Sequence[int] = (400, 300), layer_norm: bool = False,
-                 final_layer_init: float | None = None, **kwargs: Any) -> None:  # fmt: skip
+                 final_layer_init: float | None = None, action_layer: int = 1, **kwargs: Any) -> None:  # fmt: skip
         super().__init__(**kwargs)
         self.final_layer_init = final_layer_init
-        if len(hidden_units) < 1:
-            raise ValueError("the critic needs at least one hidden layer before the action joins")
         self.hidden_units = tuple(int(u) for u in hidden_units)
+        if not 0 <= int(action_layer) <= len(self.hidden_units):
+            raise ValueError(f"action_layer must be from 0 to {len(self.hidden_units)}, got {action_layer}")
+        self.action_layer = int(action_layer)
         self.layer_norm = bool(layer_norm)
-        first, *rest = _hidden_stack(self.hidden_units, self.layer_norm, "critic")
-        self.state_layers = first  # the state alone
-        self.joint_layers = [layer for block in rest for layer in block]  # state features and action together
+        blocks = _hidden_stack(self.hidden_units, self.layer_norm, "critic")
+        self.state_layers = [layer for block in blocks[: self.action_layer] for layer in block]  # the state alone
+        self.joint_layers = [layer for block in blocks[self.action_layer :] for layer in block]  # with the action
         self.output_layer = keras.layers.Dense(1, name="critic_out", **_output_initializers(final_layer_init))
 
     def call(self, states: tf.Tensor, actions: tf.Tensor) -> tf.Tensor:
@@ -139,7 +141,7 @@ class Critic(keras.Model):
     def get_config(self) -> dict[str, Any]:
         config = super().get_config()
         config.update(hidden_units=list(self.hidden_units), layer_norm=self.layer_norm,
-                      final_layer_init=self.final_layer_init)  # fmt: skip
+                      final_layer_init=self.final_layer_init, action_layer=self.action_layer)  # fmt: skip
         return config
 
 

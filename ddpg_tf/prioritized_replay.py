@@ -193,7 +193,7 @@ class PrioritizedReplay:
                                        config.per_alpha, config.per_beta, config.per_beta_steps)  # fmt: skip
 
     def update(self, batch_size: int = 64, steps: int = 1) -> tuple[float, float] | None:
-        if self.buffer.size() < batch_size:
+        if not self.ready_to_learn(batch_size):
             return None
         batches, weights, indices = self.buffer.sample_prioritized(steps, batch_size)
         if not hasattr(self, "_weighted_train_steps"):  # packed rows, as DDPGAgent's compiled update takes them

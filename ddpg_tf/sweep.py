@@ -93,27 +93,38 @@ def sweep(
     seeds: Iterable[int] = (0, 1, 2),
     *,
     verbose: bool = True,
+    workers: int | None = None,
     **run_settings: Any,
 ) -> list[Record]:
     """Run a one-at-a-time sweep locally, each distinct setting once; ``run_settings`` go to ``evaluate_config``.
 
     Returns one record per trial of ``sweep_trials`` (a default value shared by several
-    hyperparameters is trained once and its result recorded under each).
+    hyperparameters is trained once and its result recorded under each). ``workers``: run
+    the distinct settings side by side in that many worker processes, one core and one
+    TensorFlow thread each (``ddpg_tf.runner``); ``None``: one after the other in this process.
     """
-    records = []
-    done: dict[tuple[str, str], Record] = {}
-    for trial in sweep_trials(values, seeds):
-        key = setting_key(trial)
-        if key in done:
-            records.append({**trial, **done[key]})
-            continue
-        outcome = done[key] = evaluate_config({trial["parameter"]: trial["value"]}, trial["seed"], **run_settings)
-        records.append({**trial, **outcome})
+    trials = sweep_trials(values, seeds)
+    distinct = list({setting_key(trial): trial for trial in reversed(trials)}.values())[::-1]  # first of each
+    jobs = [{"hyperparameters": {trial["parameter"]: trial["value"]}, "seed": trial["seed"], **run_settings}
+            for trial in distinct]  # fmt: skip
+
+    def report(i: int, outcome: Record) -> None:
         if verbose:
-            name, value, seed = trial["parameter"], trial["value"], trial["seed"]
-            final, seconds = outcome["final_return"], outcome["train_seconds"]
-            print(f"{name}={value!r}, seed {seed}: final return {final:.1f} ({seconds:.0f} s)", flush=True)
-    return records
+            name, value, seed = distinct[i]["parameter"], distinct[i]["value"], distinct[i]["seed"]
+            print(f"{name}={value!r}, seed {seed}: final return {outcome['final_return']:.1f} "
+                  f"({outcome['train_seconds']:.0f} s)", flush=True)  # fmt: skip
+
+    if workers is None:
+        outcomes = []
+        for i, job in enumerate(jobs):
+            outcomes.append(evaluate_config(**job))
+            report(i, outcomes[-1])
+    else:
+        from ddpg_tf.runner import run_jobs
+
+        outcomes = run_jobs(evaluate_config, jobs, workers=workers, on_result=report)
+    done = {setting_key(trial): outcome for trial, outcome in zip(distinct, outcomes, strict=True)}
+    return [{**trial, **done[setting_key(trial)]} for trial in trials]
 
 
 def summarise(records: Sequence[Record]) -> list[Record]:

@@ -151,23 +151,56 @@ class Checkpointer(Callback):
     """Checkpoints the agent and the finished episodes every ``every`` episodes, at the end and on Ctrl-C."""
 
     def __init__(self, agent: DDPGAgent, folder: str | os.PathLike, every: int, num_episodes: int,
-                 verbose: bool = True, rewards: Sequence[float] = (), total_steps: int = 0) -> None:  # fmt: skip
+                 verbose: bool = True, rewards: Sequence[float] = (), total_steps: int = 0,
+                 env: Any = None) -> None:  # fmt: skip
         self.agent, self.folder, self.every, self.num_episodes = agent, folder, every, num_episodes
+        self.env = env  # its random generators are saved too, so that a resumed run goes on as it would have
         self.verbose = verbose
         self.progress: dict[str, Any] = {"rewards": list(rewards), "total_steps": total_steps}  # where it starts
+        self.saved = len(rewards)  # episodes in the checkpoint on disk
 
     def on_episode_end(self, episode: int, reward: float, info: dict[str, Any]) -> None:
         self.progress = {"rewards": info["rewards"], "total_steps": info["steps"],
-                         "evaluations": info.get("evaluations", [])}  # fmt: skip
+                         "evaluations": info.get("evaluations", []), **environment_generators(self.env)}  # fmt: skip
         if (episode + 1) % self.every == 0 or episode + 1 == self.num_episodes:
-            save_checkpoint(self.agent, self.folder, self.progress)
+            self._save()
+
+    def _save(self) -> None:
+        save_checkpoint(self.agent, self.folder, self.progress)
+        self.saved = len(self.progress["rewards"])
 
     def on_train_end(self, interrupted: bool) -> None:
+        if len(self.progress["rewards"]) > self.saved:  # the step budget ended the run, or Ctrl-C did
+            self._save()  # (an episode in progress is dropped)
         if interrupted:
-            save_checkpoint(self.agent, self.folder, self.progress)  # the episode in progress is dropped
             if self.verbose:
                 print(f"Interrupted: {len(self.progress['rewards'])} finished episodes saved in {self.folder}",
                       flush=True)  # fmt: skip
+
+
+def compiled_sizes(steps: int) -> list[int]:
+    """``steps`` as a sum of powers of two, largest first: 1000 -> [512, 256, 128, 64, 32, 8].
+
+    XLA compiles a program for each number of steps per call; episodes of every length
+    would each compile one. In these parts at most a dozen sizes are ever compiled, and
+    the gradient steps, and the batches they sample, are the same as in one call.
+    """
+    return [1 << bit for bit in reversed(range(int(steps).bit_length())) if steps >> bit & 1]
+
+
+def environment_generators(env: Any) -> dict[str, Any]:
+    """The states of ``env``'s random generators (its resets' and its action space's), JSON-ready."""
+    try:
+        return {"env_generator": env.unwrapped.np_random.bit_generator.state,
+                "action_space_generator": env.action_space.np_random.bit_generator.state}  # fmt: skip
+    except AttributeError:  # not a gymnasium environment: nothing to save
+        return {}
+
+
+def restore_environment_generators(env: Any, saved: dict[str, Any]) -> None:
+    if "env_generator" in saved:
+        env.unwrapped.np_random.bit_generator.state = saved["env_generator"]
+        env.action_space.np_random.bit_generator.state = saved["action_space_generator"]
 
 
 def train(
@@ -178,7 +211,7 @@ def train(
     batch_size: int = 64,
     seed: int | None = None,
     *,
-    update_every: int = 1,
+    update_every: int | str = 1,
     warmup_steps: int = 0,
     max_total_steps: int | None = None,
     callbacks: Sequence[Callback] = (),
@@ -207,7 +240,10 @@ def train(
         the agent's own randomness follows its ``seed`` argument.
     :param update_every: ``1`` is the tutorial's rhythm, one gradient step after every
         environment step; ``N`` calls ``agent.update(batch_size, steps=N)`` every N steps:
-        the same number of gradient steps in one compiled call, far less call overhead.
+        the same number of gradient steps in one compiled call, far less call overhead;
+        ``"episode"``: after each episode, as many gradient steps as it had steps
+        (Stable-Baselines3's ``train_freq=(1, "episode"), gradient_steps=-1``), in calls
+        of power-of-two sizes (``compiled_sizes``).
     :param warmup_steps: uniformly random actions for the first steps of the run.
     :param max_total_steps: end the run after the episode in which that many
         environment steps have been taken (for budgets counted in steps).
@@ -221,8 +257,9 @@ def train(
         on replayed states, noise scale (``tensorboard --logdir ...``).
     :param checkpoint_dir: shortcut for checkpoints there every ``checkpoint_every``
         episodes, after the last one and on Ctrl-C.
-    :param resume: continue from the checkpoint in ``checkpoint_dir``; the returned
-        history then includes the earlier episodes.
+    :param resume: continue from the checkpoint in ``checkpoint_dir`` (if there is one); the
+        returned history then includes the earlier episodes. The checkpoint holds the
+        environment's random generators too, so the run goes on as it would have.
     :param eval_every: every this many training episodes, run ``eval_episodes``
         noise-free episodes (see ``Evaluation``); ``None``: no evaluation.
     :param eval_episodes: episodes per evaluation.
@@ -233,8 +270,11 @@ def train(
         package's benchmarks use, ``10_000 + seed``).
     :return: each episode's return (a list), with ``.evaluations`` when ``eval_every`` is set.
     """
-    if update_every < 1 or checkpoint_every < 1:
-        raise ValueError(f"update_every and checkpoint_every must be >= 1, got {update_every}, {checkpoint_every}")
+    per_episode = update_every == "episode"
+    if not per_episode and not (isinstance(update_every, int) and update_every >= 1):
+        raise ValueError(f'update_every must be a whole number >= 1 or "episode", got {update_every!r}')
+    if checkpoint_every < 1:
+        raise ValueError(f"checkpoint_every must be >= 1, got {checkpoint_every}")
     if max_total_steps is not None and max_total_steps < 1:
         raise ValueError(f"max_total_steps must be >= 1 or None, got {max_total_steps}")
     if resume and checkpoint_dir is None:
@@ -249,6 +289,7 @@ def train(
     saved = load_checkpoint(agent, checkpoint_dir) if resume else None
     if saved is not None:
         rewards_history, total_steps = list(saved["rewards"]), int(saved["total_steps"])
+        restore_environment_generators(env, saved)
         saved_evaluations = list(saved.get("evaluations", []))
         if verbose:
             print(f"Resuming from {checkpoint_dir}: {len(rewards_history)} episodes done", flush=True)
@@ -268,7 +309,7 @@ def train(
     everyone += list(callbacks)
     if checkpoint_dir is not None:  # last, so that it saves what the other callbacks did
         everyone.append(Checkpointer(agent, checkpoint_dir, checkpoint_every, num_episodes, verbose,
-                                     rewards_history, total_steps))  # fmt: skip
+                                     rewards_history, total_steps, env))  # fmt: skip
 
     agent.start_training(update_every)
     interrupted = False
@@ -279,7 +320,7 @@ def train(
             state, _ = env.reset(seed=seed if episode == 0 else None)
             episode_reward = 0.0
             losses: tuple[float, float] | None = None
-            for _ in range(max_steps):
+            for episode_steps in range(1, max_steps + 1):
                 if total_steps < warmup_steps:
                     action = np.asarray(env.action_space.sample(), dtype=np.float32)
                 else:
@@ -288,7 +329,7 @@ def train(
                 reward = as_finite_scalar(reward, "reward from env.step")
                 agent.buffer.add(state, action, reward, next_state, terminated)
                 total_steps += 1
-                if total_steps % update_every == 0:
+                if not per_episode and total_steps % update_every == 0:
                     learned = agent.update(batch_size, steps=update_every)  # None until a batch is held
                     if learned is not None:
                         losses = learned
@@ -296,6 +337,9 @@ def train(
                 episode_reward += reward
                 if terminated or truncated:
                     break
+            if per_episode:
+                for steps in compiled_sizes(episode_steps):
+                    losses = agent.update(batch_size, steps=steps) or losses
             agent.end_episode(batch_size)
             rewards_history.append(episode_reward)
             info = {"steps": total_steps, "critic_loss": None, "actor_loss": None, "rewards": rewards_history}

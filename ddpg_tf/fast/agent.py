@@ -63,7 +63,9 @@ class FastAgent:
     def _new_critic(self) -> Critic:
         if not self.config.split_action_gradient:
             return super()._new_critic()
-        critic = SplitGradientCritic(self.config.hidden_units, self.config.layer_norm, self.config.final_layer_init)
+        config = self.config
+        critic = SplitGradientCritic(config.hidden_units, config.layer_norm, config.final_layer_init,
+                                     config.critic_action_layer)  # fmt: skip
         return build_critic(critic, self.state_dim, self.action_dim)
 
     def _new_buffer(self) -> ReplayBuffer:
@@ -86,8 +88,8 @@ class FastAgent:
         """``num_batches`` sampled batches as packed rows, shape ``(num_batches, batch_size, width)``."""
         return self.buffer.sample_batches(num_batches, batch_size).packed()
 
-    def start_training(self, update_every: int) -> None:
-        self.numpy_acting = update_every > 1
+    def start_training(self, update_every: int | str) -> None:
+        self.numpy_acting = update_every != 1  # N steps or "episode": several steps between updates
 
     def get_action(self, state: Any, add_noise: bool = True) -> np.ndarray:
         state = as_vector(state, self.state_dim, "state")
@@ -109,14 +111,14 @@ class FastAgent:
         if fuse:
             state = self.buffer.newest_next_state.copy()
             states = self._inputs.tensor_of(state[None])
-            if self.buffer.size() < batch_size:
+            if not self.ready_to_learn(batch_size):
                 self._prepared = (state, self._compiled["policy"](states).numpy()[0])
                 return None
             *losses, action = self._compiled["learn_and_act"](self._inputs.tensor_of(self.sample_rows(1, batch_size)),
                                                               states)  # fmt: skip
             self._prepared = (state, action.numpy()[0])
         else:
-            if self.buffer.size() < batch_size:
+            if not self.ready_to_learn(batch_size):
                 return None
             losses = self._compiled["learn"](self._inputs.tensor_of(self.sample_rows(steps, batch_size)))
         return self._report(Losses(*losses))

@@ -1,0 +1,129 @@
+"""Independent runs side by side: one worker process per core, each on one core and one thread.
+
+A gradient step of these small networks gains little from a second core (XLA's matrix
+products are too small to split well), so two runs pinned to one core each do nearly
+twice the work of the same two runs one after the other; ``benchmarks/parallel_runs.py``
+measures it. Each worker runs TensorFlow on ``threads`` intra-op threads (one by default),
+and a serial run through this module (``workers=1``) runs in such a worker too: on CPUs
+where the thread count changes a run's digits (``ddpg_tf.threads``) a seed then gives the
+same numbers whichever worker ran it, in whichever order.
+
+``run_jobs(function, jobs)`` calls ``function(**job)`` for every job and returns the results
+in the jobs' order. ``function`` must be importable by name (a module-level function, such
+as ``ddpg_tf.evaluation.train_and_test``), because the workers are fresh processes:
+TensorFlow cannot be forked once it runs. ``backend="ray"`` sends the same calls to Ray
+(``pip install -r requirements-ray.txt``), on this machine or a cluster (``address``).
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import os
+from collections.abc import Callable, Mapping, Sequence
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from typing import Any
+
+from ddpg_tf.threads import schedulable_cpus
+
+Job = Mapping[str, Any]
+ResultCallback = Callable[[int, Any], None]
+
+
+def _start_worker(cores: Any, threads: int) -> None:
+    """In a fresh worker, before TensorFlow loads: take one core of the queue, and the thread count."""
+    core = cores.get()
+    if core is not None and hasattr(os, "sched_setaffinity"):
+        os.sched_setaffinity(0, {core})
+    os.environ["TF_NUM_INTRAOP_THREADS"] = os.environ["TF_NUM_INTEROP_THREADS"] = str(threads)
+    from ddpg_tf.threads import use_intra_op_threads
+
+    use_intra_op_threads(threads)
+
+
+def _call(function: Callable[..., Any], job: Job) -> dict[str, Any]:
+    from ddpg_tf.threads import intra_op_threads
+
+    return {"result": function(**job), "pid": os.getpid(), "threads": intra_op_threads(),
+            "cores": sorted(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else None}  # fmt: skip
+
+
+def run_jobs(
+    function: Callable[..., Any],
+    jobs: Sequence[Job],
+    *,
+    workers: int | None = None,
+    threads: int = 1,
+    pin: bool = True,
+    backend: str = "process",
+    address: str | None = None,
+    on_result: ResultCallback | None = None,
+    with_worker: bool = False,
+) -> list[Any]:
+    """``function(**job)`` for every job, ``workers`` at a time; the results in the jobs' order.
+
+    :param workers: processes side by side (default: one per core this process may use).
+    :param threads: TensorFlow intra-op threads in each worker; keep it the same to compare digits.
+    :param pin: pin each worker to a core of its own (when there are as many cores as workers).
+    :param backend: ``"process"`` (a local pool) or ``"ray"`` (one CPU per call, ``address`` as ``ray.init``'s).
+    :param on_result: called as ``on_result(index, result)`` when each job finishes (to save it at once).
+    :param with_worker: return ``{"result", "pid", "threads", "cores"}`` per job instead of the result.
+    """
+    if backend not in ("process", "ray"):
+        raise ValueError(f'backend must be "process" or "ray", got {backend!r}')
+    if not isinstance(threads, int) or threads < 1:
+        raise ValueError(f"threads must be a whole number >= 1, got {threads!r}")
+    jobs = [dict(job) for job in jobs]
+    cores = sorted(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else list(range(schedulable_cpus()))
+    workers = min(len(cores) if workers is None else int(workers), max(len(jobs), 1))
+    if workers < 1:
+        raise ValueError(f"workers must be >= 1, got {workers}")
+    if backend == "ray":
+        outcomes = _run_on_ray(function, jobs, threads, address, on_result)
+    else:
+        outcomes = [None] * len(jobs)
+        context = multiprocessing.get_context("spawn")
+        queue = context.Queue()
+        for i in range(workers):
+            queue.put(cores[i] if pin and workers <= len(cores) else None)
+        with ProcessPoolExecutor(workers, mp_context=context, initializer=_start_worker,
+                                 initargs=(queue, threads)) as pool:  # fmt: skip
+            futures = {pool.submit(_call, function, job): i for i, job in enumerate(jobs)}
+            for future in as_completed(futures):
+                i = futures[future]
+                outcomes[i] = future.result()
+                if on_result is not None:
+                    on_result(i, outcomes[i]["result"])
+    return outcomes if with_worker else [outcome["result"] for outcome in outcomes]
+
+
+def _ray_call(function: Callable[..., Any], job: Job, threads: int) -> dict[str, Any]:
+    from ddpg_tf.threads import use_intra_op_threads
+
+    use_intra_op_threads(threads)
+    return _call(function, job)
+
+
+def _run_on_ray(function: Callable[..., Any], jobs: list[dict[str, Any]], threads: int, address: str | None,
+                on_result: ResultCallback | None) -> list[dict[str, Any]]:  # fmt: skip
+    try:
+        import ray
+    except ImportError as error:
+        raise ImportError('backend="ray" needs Ray: pip install -r requirements-ray.txt') from error
+    started_here = not ray.is_initialized()
+    if started_here:
+        ray.init(address=address, include_dashboard=False, logging_level="ERROR", log_to_driver=False)
+    try:
+        # A fresh worker per call, so that each sets its own thread count before TensorFlow loads.
+        remote = ray.remote(num_cpus=1, max_calls=1)(_ray_call)
+        pending = {remote.remote(function, job, threads): i for i, job in enumerate(jobs)}
+        outcomes: list[Any] = [None] * len(jobs)
+        while pending:
+            done, _ = ray.wait(list(pending), num_returns=1)
+            i = pending.pop(done[0])
+            outcomes[i] = ray.get(done[0])
+            if on_result is not None:
+                on_result(i, outcomes[i]["result"])
+        return outcomes
+    finally:
+        if started_here:
+            ray.shutdown()

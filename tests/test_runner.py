@@ -1,0 +1,47 @@
+"""Independent runs side by side (``ddpg_tf.runner``): a seed's numbers whichever worker ran it."""
+
+import os
+
+import pytest
+
+from ddpg_tf.evaluation import train_and_test
+from ddpg_tf.runner import run_jobs
+from ddpg_tf.threads import intra_op_threads
+
+TINY = {"env_id": "Pendulum-v1", "episodes": 2, "test_episodes": 1, "update_every": 50, "batch_size": 16,
+        "hyperparameters": {"hidden_units": (8, 8), "jit_compile": False}}  # fmt: skip
+
+
+def test_a_seed_gives_the_same_numbers_whichever_worker_ran_it():
+    jobs = [{**TINY, "seed": seed} for seed in (0, 1)]
+    finished = []
+    side_by_side = run_jobs(train_and_test, jobs, workers=2, with_worker=True,
+                            on_result=lambda i, result: finished.append(i))  # fmt: skip
+    one_by_one = run_jobs(train_and_test, jobs[::-1], workers=1, with_worker=True)[::-1]  # the other order
+    assert sorted(finished) == [0, 1]
+    for pool, serial in zip(side_by_side, one_by_one, strict=True):
+        assert pool["result"]["train_rewards"] == serial["result"]["train_rewards"]
+        assert pool["result"]["test_rewards"] == serial["result"]["test_rewards"]
+        assert pool["threads"] == serial["threads"] == 1  # every worker on one TensorFlow thread
+    assert side_by_side[0]["result"]["train_rewards"] != side_by_side[1]["result"]["train_rewards"]
+    if hasattr(os, "sched_getaffinity") and len(os.sched_getaffinity(0)) >= 2:
+        assert all(len(outcome["cores"]) == 1 for outcome in side_by_side)  # each worker pinned to one core
+        assert len({outcome["pid"] for outcome in one_by_one}) == 1  # workers=1: one process, in turn
+
+
+def test_a_failing_job_raises_its_error():
+    with pytest.raises(ValueError, match="give a budget"):
+        run_jobs(train_and_test, [{"env_id": "Pendulum-v1", "seed": 0}], workers=1)
+
+
+def test_bad_settings_are_refused():
+    with pytest.raises(ValueError, match='backend must be "process" or "ray"'):
+        run_jobs(train_and_test, [], backend="dask")
+    with pytest.raises(ValueError, match="threads must be a whole number >= 1"):
+        run_jobs(train_and_test, [], threads=0)
+
+
+def test_ray_backend_runs_each_call_on_the_thread_count_given():
+    pytest.importorskip("ray", reason="Ray is the optional extra: pip install -r requirements-ray.txt")
+    outcomes = run_jobs(intra_op_threads, [{}, {}], backend="ray", threads=1, with_worker=True)
+    assert [outcome["result"] for outcome in outcomes] == [1, 1]
