@@ -25,7 +25,14 @@ from ddpg_tf.training import Callback
 
 
 def estimate_and_return(
-    agent: DDPGAgent, env_id: str, seeds: Sequence[int], horizon: int = 1000, env_kwargs: dict | None = None
+    agent: DDPGAgent,
+    env_id: str,
+    seeds: Sequence[int],
+    horizon: int = 1000,
+    env_kwargs: dict | None = None,
+    *,
+    rollouts: int = 1,
+    smoothed: bool = False,
 ) -> dict[str, Any]:
     """Critic estimate and true discounted return of the noise-free policy from each seed's start state.
 
@@ -33,19 +40,117 @@ def estimate_and_return(
     :param env_id: gymnasium id, made with ``max_episode_steps=horizon`` (and ``env_kwargs``).
     :param seeds: one start state per seed (``env.reset(seed=...)``).
     :param horizon: steps per rollout, beyond the usual time limit (see the module's docstring).
-    :return: ``estimates`` and ``returns`` (one per seed), their means and ``bias`` (mean estimate - mean return).
+    :param rollouts: rollouts per start state, averaged: the first from the seeded reset, the
+        others from the same start state with the environment's randomness reseeded (on
+        LunarLander the engines' dispersion is random at every step).
+    :param smoothed: also roll out the policy with TD3's target smoothing noise on its actions
+        (``target_policy_noise`` clipped to ``target_noise_clip``, fractions of the half-range):
+        the policy whose value the smoothed target teaches the critic.
+    :return: ``estimates`` (critic 1) and ``returns`` (one per seed), their means ``estimate``
+        and ``return``, and ``bias`` (mean estimate - mean return); ``target_estimates``,
+        ``target_estimate`` and ``target_bias`` for the critic the Bellman target uses (the
+        smaller of TD3's twins; critic 1 for DDPG); with ``smoothed``, ``smoothed_returns``,
+        ``smoothed_return`` and ``smoothing_gap`` (return - smoothed return: the part of an
+        underestimate that smoothing makes by construction).
     """
     import gymnasium as gym
     import tensorflow as tf
 
+    if rollouts < 1:
+        raise ValueError(f"rollouts must be >= 1, got {rollouts}")
     env = gym.make(env_id, max_episode_steps=horizon, **dict(env_kwargs or {}))
     act = policy_snapshot(agent, add_noise=False)  # numpy: rollouts are many small forward passes
-    estimates, returns = [], []
+    estimates, target_estimates, returns, smoothed_returns = [], [], [], []
     for seed in seeds:
         state, _ = env.reset(seed=int(seed))
         start = tf.constant(np.asarray(state, np.float32)[None])
-        estimates.append(float(agent.critic(start, agent.actor(start))[0, 0]))
+        action = agent.actor(start)
+        q1 = float(agent.critic(start, action)[0, 0])
+        twin = getattr(agent, "critic_2", None)
+        estimates.append(q1)
+        target_estimates.append(min(q1, float(twin(start, action)[0, 0])) if twin is not None else q1)
+        returns.append(_mean_return(env, int(seed), act, agent.gamma, horizon, rollouts))
+        if smoothed:
+            smoothed_returns.append(_mean_return(env, int(seed), _smoothed(agent, act, int(seed)), agent.gamma,
+                                                 horizon, rollouts))  # fmt: skip
+    env.close()
+    estimate, true_return = float(np.mean(estimates)), float(np.mean(returns))
+    record = {"estimates": estimates, "returns": returns, "estimate": estimate, "return": true_return,
+              "bias": estimate - true_return, "target_estimates": target_estimates,
+              "target_estimate": float(np.mean(target_estimates)),
+              "target_bias": float(np.mean(target_estimates)) - true_return, "rollouts": rollouts}  # fmt: skip
+    if smoothed:
+        record.update(smoothed_returns=smoothed_returns, smoothed_return=float(np.mean(smoothed_returns)),
+                      smoothing_gap=true_return - float(np.mean(smoothed_returns)))  # fmt: skip
+    return record
+
+
+def _mean_return(env: Any, seed: int, act: Any, gamma: float, horizon: int, rollouts: int) -> float:
+    """Mean discounted return of ``rollouts`` rollouts from the start state of ``env.reset(seed=seed)``."""
+    totals = []
+    for k in range(rollouts):
+        state, _ = env.reset(seed=seed)
+        if k > 0:  # the same start state, other randomness from here on
+            env.unwrapped.np_random = np.random.default_rng([seed, k])
         total, discount = 0.0, 1.0
+        for _ in range(horizon):
+            state, reward, terminated, truncated, _ = env.step(act(state))
+            total += discount * float(reward)
+            discount *= gamma
+            if terminated or truncated:
+                break
+        totals.append(total)
+    return float(np.mean(totals))
+
+
+def _smoothed(agent: DDPGAgent, act: Any, seed: int) -> Any:
+    """``act`` with TD3's clipped target smoothing noise added (nothing added when smoothing is off)."""
+    config = agent.config
+    half_range = (agent.action_high - agent.action_low) / 2.0
+    rng = np.random.default_rng([seed, 1_000_003])
+
+    def smoothed_act(state: Any) -> np.ndarray:
+        noise = np.clip(rng.normal(0.0, config.target_policy_noise, agent.action_dim),
+                        -config.target_noise_clip, config.target_noise_clip)  # fmt: skip
+        return np.clip(act(state) + noise * half_range, agent.action_low, agent.action_high).astype(np.float32)
+
+    return smoothed_act
+
+
+def _set_pendulum_state(env: Any, observation: np.ndarray) -> None:
+    cos, sin, speed = (float(x) for x in observation)
+    env.unwrapped.state = np.array([np.arctan2(sin, cos), speed])
+
+
+# Tasks whose state can be set from an observation, so that a rollout can start at a replayed state.
+# (Box2D's bodies cannot be set from an observation: there, start states are what one can measure.)
+STATE_SETTERS = {"Pendulum-v1": _set_pendulum_state}
+
+
+def replayed_states_bias(agent: DDPGAgent, env_id: str, states: np.ndarray, horizon: int = 1000) -> dict[str, Any]:
+    """The bias at states drawn from the replay buffer, as the TD3 paper measures it.
+
+    Each rollout starts from a replayed state (set through ``STATE_SETTERS``) and runs the
+    noise-free policy; the estimate is the critic the Bellman target uses (the smaller twin
+    for TD3) and critic 1. Only for tasks whose state can be set from an observation.
+    """
+    import gymnasium as gym
+    import tensorflow as tf
+
+    if env_id not in STATE_SETTERS:
+        raise ValueError(f"cannot start a rollout at a replayed state of {env_id}: only {sorted(STATE_SETTERS)}")
+    env = gym.make(env_id, max_episode_steps=horizon)
+    act = policy_snapshot(agent, add_noise=False)
+    states = np.asarray(states, np.float32)
+    actions = agent.actor(tf.constant(states))
+    q1 = agent.critic(states, actions).numpy()[:, 0]
+    twin = getattr(agent, "critic_2", None)
+    target_q = np.minimum(q1, twin(states, actions).numpy()[:, 0]) if twin is not None else q1
+    returns = []
+    for i, start in enumerate(states):
+        env.reset(seed=i)
+        STATE_SETTERS[env_id](env, start)
+        state, total, discount = start, 0.0, 1.0
         for _ in range(horizon):
             state, reward, terminated, truncated, _ = env.step(act(state))
             total += discount * float(reward)
@@ -54,9 +159,9 @@ def estimate_and_return(
                 break
         returns.append(total)
     env.close()
-    estimate, true_return = float(np.mean(estimates)), float(np.mean(returns))
-    return {"estimates": estimates, "returns": returns, "estimate": estimate, "return": true_return,
-            "bias": estimate - true_return}  # fmt: skip
+    true_return = float(np.mean(returns))
+    return {"returns": returns, "return": true_return, "q1_estimates": q1.tolist(), "estimates": target_q.tolist(),
+            "q1_bias": float(np.mean(q1)) - true_return, "bias": float(np.mean(target_q)) - true_return}  # fmt: skip
 
 
 class BiasProbe(Callback):
@@ -67,14 +172,16 @@ class BiasProbe(Callback):
     """
 
     def __init__(self, agent: DDPGAgent, env_id: str, every: int, seeds: Sequence[int] = range(60_000, 60_005),
-                 horizon: int = 1000, env_kwargs: dict | None = None) -> None:  # fmt: skip
+                 horizon: int = 1000, env_kwargs: dict | None = None, rollouts: int = 1,
+                 smoothed: bool = False) -> None:  # fmt: skip
         if every < 1:
             raise ValueError(f"every must be >= 1, got {every}")
         self.agent, self.env_id, self.every, self.seeds, self.horizon = agent, env_id, every, list(seeds), horizon
-        self.env_kwargs = env_kwargs
+        self.env_kwargs, self.rollouts, self.smoothed = env_kwargs, rollouts, smoothed
         self.records: list[dict[str, Any]] = []
 
     def on_episode_end(self, episode: int, reward: float, info: dict[str, Any]) -> None:
         if (episode + 1) % self.every == 0:
-            record = estimate_and_return(self.agent, self.env_id, self.seeds, self.horizon, self.env_kwargs)
+            record = estimate_and_return(self.agent, self.env_id, self.seeds, self.horizon, self.env_kwargs,
+                                         rollouts=self.rollouts, smoothed=self.smoothed)  # fmt: skip
             self.records.append({"episode": episode, "steps": info["steps"], **record})

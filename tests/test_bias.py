@@ -34,3 +34,47 @@ def test_the_probe_records_during_training_without_changing_it():
         probes += callbacks
     assert histories[0] == histories[1]
     assert [(r["episode"], r["steps"], len(r["returns"])) for r in probes[0].records] == [(1, 80, 2), (3, 160, 2)]
+
+
+def test_the_target_estimate_is_the_smaller_twin_and_rollouts_average():
+    from ddpg_tf.td3 import TD3Agent
+
+    agent = TD3Agent(3, 1, 2.0, hidden_units=(16,), seed=0)
+    measured = estimate_and_return(agent, "Pendulum-v1", [5, 6], horizon=50, rollouts=2, smoothed=True)
+    env = gym.make("Pendulum-v1")
+    for seed, q1, target in zip([5, 6], measured["estimates"], measured["target_estimates"]):
+        start = np.asarray(env.reset(seed=seed)[0], np.float32)[None]
+        action = agent.actor(start)
+        q2 = float(agent.critic_2(start, action)[0, 0])
+        assert q1 == pytest.approx(float(agent.critic(start, action)[0, 0]), rel=1e-6)
+        assert target == pytest.approx(min(q1, q2), rel=1e-6) and min(q1, q2) < max(q1, q2)
+    # Pendulum is deterministic: a second rollout from the same start gives the same return
+    assert measured["returns"] == pytest.approx(estimate_and_return(agent, "Pendulum-v1", [5, 6], horizon=50)["returns"])
+    assert measured["smoothing_gap"] == pytest.approx(measured["return"] - measured["smoothed_return"])
+    assert measured["smoothed_returns"] != pytest.approx(measured["returns"])  # the noise changed the rollouts
+
+
+def test_random_dynamics_are_averaged_over_rollouts():
+    agent = DDPGAgent(8, 2, 1.0, hidden_units=(16,), seed=0)
+    one = estimate_and_return(agent, "LunarLander-v3", [3], horizon=100, env_kwargs={"continuous": True})
+    many = estimate_and_return(agent, "LunarLander-v3", [3], horizon=100, env_kwargs={"continuous": True}, rollouts=3)
+    assert one["estimates"] == many["estimates"] and one["returns"] != many["returns"]
+
+
+def test_the_bias_at_replayed_states_starts_each_rollout_there():
+    from ddpg_tf.bias import replayed_states_bias
+
+    agent = DDPGAgent(3, 1, 2.0, hidden_units=(16,), seed=0)
+    theta, speed = 2.5, -1.0
+    observation = np.array([[np.cos(theta), np.sin(theta), speed]], np.float32)
+    measured = replayed_states_bias(agent, "Pendulum-v1", observation, horizon=30)
+    env = gym.make("Pendulum-v1", max_episode_steps=30)
+    env.reset(seed=0)
+    env.unwrapped.state = np.array([theta, speed])
+    state, total = observation[0], 0.0
+    for t in range(30):
+        state, reward, *_ = env.step(agent.get_action(state, add_noise=False))
+        total += 0.99**t * reward
+    assert measured["returns"][0] == pytest.approx(total, rel=1e-4)
+    with pytest.raises(ValueError, match="cannot start a rollout at a replayed state of LunarLander-v3"):
+        replayed_states_bias(agent, "LunarLander-v3", observation)
