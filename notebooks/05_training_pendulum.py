@@ -30,9 +30,9 @@
 # curve, and save the trained agent so that the next notebooks (testing it, looking at its
 # Q-function) can load it instead of training again.
 #
-# Pendulum's reward per step is between about -16.3 (hanging down, spinning, full torque) and
-# 0 (upright, still, no torque), so an episode of 200 steps scores between about -3255
-# ($200 \times (-16.27)$) and 0.
+# Pendulum's reward per step is between about [-16.3](https://gymnasium.farama.org/environments/classic_control/pendulum/) (hanging down, spinning, full
+# torque: $-(\pi^2 + 0.1 \cdot 8^2 + 0.001 \cdot 2^2)$) and 0 (upright, still, no torque), so
+# an episode of 200 steps scores between about -3255 ($200 \times$ [-16.27](https://gymnasium.farama.org/environments/classic_control/pendulum/)) and 0.
 # A policy that swings the pendulum up and holds it there scores anywhere between about 0
 # and -370, depending mostly on where the episode starts: notebook 06 tests the agent
 # trained here from 100 start states and measures about -2 to -5 from some starts near
@@ -210,7 +210,7 @@ print("first episode where the 10-episode average is above -300:", first_good)
 #   earns on the actor's batch. It goes *up* as the critic learns how costly Pendulum is
 #   and down as the policy improves, so its level says little on its own;
 # - the **mean $Q$** on 256 replayed states. On Pendulum every reward lies between about
-#   -16.3 and 0, so a discounted value ($\gamma = 0.99$) must lie between about -1630 and 0;
+#   [-16.3](https://gymnasium.farama.org/environments/classic_control/pendulum/) and 0, so a discounted value ($\gamma = 0.99$) must lie between about -1630 and 0;
 #   a good policy's values from typical states are around -100 or above (notebook 10
 #   measures them against the real returns).
 

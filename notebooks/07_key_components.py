@@ -5,7 +5,7 @@
 #       extension: .py
 #       format_name: percent
 #       format_version: '1.3'
-#       jupytext_version: 1.17.3
+#       jupytext_version: 1.19.6
 #   kernelspec:
 #     display_name: Python 3 (ipykernel)
 #     language: python
@@ -237,7 +237,7 @@ print("first episode below the tutorial's 0.2:", next(i for i, s in enumerate(sc
 # learns, not how good it gets in the end. After training, each agent plays
 # 5 noise-free test episodes from the same 5 start states (test seed 10 000).
 # Every 200-step episode also records the critic's mean estimate $Q(s, \mu(s))$ on 100
-# fixed probe states: Pendulum's reward per step lies in [-16.3, 0], so any true
+# fixed probe states: Pendulum's reward per step lies between [-16.3](https://gymnasium.farama.org/environments/classic_control/pendulum/) and 0, so any true
 # discounted value lies in [-1630, 0], and an estimate outside that range is an
 # error the critic has made.
 #

@@ -119,9 +119,10 @@ for name, path in paths.items():
 #
 # Before any learning the actor's own action is close to 0, so what the car does is
 # almost all noise. For each kind of exploration: 3 untrained agents (seeds 0-2), 3
-# episodes each (999 steps unless the car reaches the flag at position 0.45): the highest
-# position reached on the right, the span of positions visited (the track runs from -1.2
-# to 0.6, the valley's bottom is near -0.52), and how many episodes reached the flag.
+# episodes each (999 steps unless the car reaches the flag at position [0.45](https://gymnasium.farama.org/environments/classic_control/mountain_car_continuous/)): the
+# highest position reached on the right, the span of positions visited (the track runs from
+# [-1.2](https://gymnasium.farama.org/environments/classic_control/mountain_car_continuous/) to 0.6, the valley's bottom is near [-0.52](https://gymnasium.farama.org/environments/classic_control/mountain_car_continuous/)), and how many episodes
+# reached the flag.
 # "uniform random" is what the warm-up steps do.
 
 # %%

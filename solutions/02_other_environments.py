@@ -4,6 +4,8 @@
 #     text_representation:
 #       extension: .py
 #       format_name: percent
+#       format_version: '1.3'
+#       jupytext_version: 1.19.6
 #   kernelspec:
 #     display_name: Python 3 (ipykernel)
 #     language: python
@@ -339,10 +341,11 @@ if results:
 #   agent learned to stand still (test -0.2): pushing costs a little, and jiggling noise
 #   never showed it the +100 at the top, so doing nothing is the best it knows. With
 #   Ornstein-Uhlenbeck noise of 0.5 the training average climbed from about 37k steps and
-#   reached 90 by 45k; its noise-free test scores 92.5 (the zoo's DDPG: 93.5 after 300k).
+#   reached 90 by 45k; its noise-free test scores 92.5 (the zoo's DDPG: [93.5](https://github.com/DLR-RM/rl-baselines3-zoo/blob/master/benchmark.md) after 300k).
 #   An earlier full run of this notebook, with 30k steps instead of 50k, scored -0.0 for
 #   **both** arms: this seed had not yet learned at 30k. In the benchmark (50k steps, three
-#   seeds) the same settings gave 92.0, 63.4 and -99.9: one seed in three fails.
+#   seeds) the same settings gave [92.0, 63.4 and -99.9](../benchmarks/README.md#across-environments-five-tasks-three-seeds-each):
+#   one seed in three fails.
 # * **LunarLander: not landed in 60k steps.** The changed settings' training returns went
 #   higher (last 10 episodes: 124.6 against -11.0, after a peak near 240 at 57k steps), but
 #   the noise-free test is 3.6 against -24.5: neither policy lands reliably yet. With 150k
