@@ -79,6 +79,7 @@ ALGORITHMS: dict[str, dict[str, Any]] = {
     "TD3": {"twin_critics": True, "target_policy_noise": 0.2, "target_noise_clip": 0.5, "policy_delay": 2},
 }
 ZOO_TD3 = {
+    "Pendulum-v1": {"mean": -152, "std": 90, "steps": 20_000},
     "LunarLander-v3": {"mean": 207, "std": 68, "steps": 300_000},
     "BipedalWalker-v3": {"mean": 306, "std": 57, "steps": 1_000_000},
 }
