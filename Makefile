@@ -5,7 +5,7 @@ PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed-$(shell cksum requirements.txt | cut -d' ' -f1)
 RAY_STAMP := $(VENV)/.ray-$(shell cksum requirements-ray.txt | cut -d' ' -f1)
 
-.PHONY: install install-ray sweep sweep-ray environments train test lab tensorboard notebooks solutions exercises benchmark benchmark-results learning-results lint clean
+.PHONY: install install-ray sweep sweep-ray environments published train test lab tensorboard notebooks solutions exercises benchmark benchmark-results learning-results lint clean
 
 $(STAMP): requirements.txt pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -82,6 +82,11 @@ sweep-ray: install-ray
 ## Results across environments (benchmarks/README.md's table and plot; about 45 minutes; reruns skip finished runs).
 environments: install
 	$(PY) benchmarks/environments.py
+
+## DDPG and TD3 with rl-baselines3-zoo's settings at its budgets (hours: LunarLander about 22 minutes a run on 2 cores,
+## BipedalWalker more; each run checkpoints under runs/published/ and resumes; finished runs are skipped).
+published: install
+	$(PY) benchmarks/published_budgets.py
 
 lint: install
 	$(PY) -m ruff check ddpg_tf tests benchmarks

@@ -52,7 +52,7 @@ def run_one(name: str, seed: int, test_episodes: int, total_steps: int | None = 
 
     outcome = run_preset(name, seed, test_episodes=test_episodes, eval_every=EVAL_EVERY, eval_episodes=EVAL_EPISODES,
                          total_steps=total_steps, checkpoint_dir=str(CHECKPOINTS / name / f"seed{seed}"))  # fmt: skip
-    outcome["machine"] = {"cpu": cpu_model(), "cores": 1, "threads": intra_op_threads(),
+    outcome["machine"] = {"cpu": cpu_model(), "cores": len(os.sched_getaffinity(0)), "threads": intra_op_threads(),
                           "tensorflow": tf.__version__, "python": platform.python_version()}  # fmt: skip
     return outcome
 
@@ -79,7 +79,7 @@ def finished_runs() -> dict[str, list[dict[str, Any]]]:
 
 def table(runs: dict[str, list[dict[str, Any]]]) -> str:
     lines = ["| preset | steps | seeds | each seed: test mean +- std (episodes) | over seeds: mean +- std of means "
-             "| all test episodes: std | zoo (one agent) | train time per seed |",
+             "| all test episodes: std | zoo (one agent: mean +- std over its test episodes) | train time per seed |",
              "|---|---:|---:|---|---|---:|---|---|"]  # fmt: skip
     for name in PRESETS:
         if name not in runs:
@@ -88,16 +88,18 @@ def table(runs: dict[str, list[dict[str, Any]]]) -> str:
         s = summary(found)
         each = "; ".join(f"{mean:.1f} +- {std:.1f} ({n})" for _, mean, std, n, _ in s["per_seed"])
         zoo = f"{chosen.published.mean:.1f} +- {chosen.published.std:.1f}" if chosen.published else "-"
-        minutes = ", ".join(f"{seconds / 60:.0f}" for *_, seconds in s["per_seed"])
+        times = ", ".join(f"{seconds:.0f} s" if seconds < 600 else f"{seconds / 60:.0f} min" for *_, seconds in s["per_seed"])
         steps = found[0]["train_settings"]["max_total_steps"]
-        lines.append(f"| {name} | {steps:,} | {len(found)} | {each} | {s['mean']:.1f} +- {s['seed_std']:.1f} "
-                     f"| {s['pooled_std']:.1f} | {zoo} | {minutes} min |")  # fmt: skip
+        over_seeds = f"{s['mean']:.1f} +- {s['seed_std']:.1f}" if len(found) > 1 else "(one seed)"
+        lines.append(f"| {name} | {steps:,} | {len(found)} | {each} | {over_seeds} "
+                     f"| {s['pooled_std']:.1f} | {zoo} | {times} |")  # fmt: skip
     return "\n".join(lines)
 
 
 def plot(runs: dict[str, list[dict[str, Any]]], path: Path) -> None:
     """Noise-free evaluation returns against environment steps, one panel per task, both algorithms."""
     from matplotlib.figure import Figure
+    from matplotlib.ticker import FuncFormatter
 
     tasks = list(dict.fromkeys(name.split("-", 2)[2] for name in runs))
     figure = Figure(figsize=(5.0 * len(tasks), 3.8), layout="constrained")
@@ -113,10 +115,12 @@ def plot(runs: dict[str, list[dict[str, Any]]], path: Path) -> None:
                           label=f"{algorithm.upper()} seed {run['seed']}")  # fmt: skip
             chosen = PRESETS.get(name)
             if chosen is not None and chosen.published is not None and name in runs:
-                axes.axhline(chosen.published.mean, color=colours[algorithm], lw=0.8, alpha=0.5)
-        axes.set_title(f"{task} ({runs[next(n for n in runs if task in n)][0]['train_settings']['max_total_steps']:,}"
-                       " steps; thin lines: the zoo's figures)", fontsize=9)  # fmt: skip
+                axes.axhline(chosen.published.mean, color=colours[algorithm], lw=0.8, alpha=0.5,
+                             label=f"zoo's {algorithm.upper()}: {chosen.published.mean:.1f}")  # fmt: skip
+        steps = runs[next(n for n in runs if n.endswith(task))][0]["train_settings"]["max_total_steps"]
+        axes.set_title(f"{task}, {steps:,} steps", fontsize=10)
         axes.set_xlabel("environment steps")
+        axes.xaxis.set_major_formatter(FuncFormatter(lambda x, _: f"{x / 1000:.0f}k"))
         axes.set_ylabel(f"mean return of {EVAL_EPISODES} noise-free episodes")
         axes.legend(fontsize=7)
     figure.savefig(path, dpi=110)
@@ -129,11 +133,13 @@ def main() -> None:
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
     parser.add_argument("--test-episodes", type=int, default=100)
     parser.add_argument("--workers", type=int, default=None, help="runs side by side (default: one per core)")
+    parser.add_argument("--threads", type=int, default=1,
+                        help="TensorFlow threads per run (default: 1); a run resumes on the count it started with")
     parser.add_argument("--table", action="store_true", help="only write the table and figure from the files")
     args = parser.parse_args()
     if not args.table:
         jobs = [{"name": name, "seed": seed, "test_episodes": args.test_episodes}
-                for name in args.presets for seed in args.seeds if not result_path(name, seed).exists()]  # fmt: skip
+                for seed in args.seeds for name in args.presets if not result_path(name, seed).exists()]  # fmt: skip
         RESULTS.mkdir(parents=True, exist_ok=True)
 
         def save(i: int, outcome: dict[str, Any]) -> None:
@@ -143,7 +149,7 @@ def main() -> None:
                   f"({outcome['train_seconds'] / 60:.1f} min)", flush=True)  # fmt: skip
 
         print(f"{len(jobs)} runs to do on {args.workers or len(os.sched_getaffinity(0))} workers", flush=True)
-        run_jobs(run_one, jobs, workers=args.workers, on_result=save)
+        run_jobs(run_one, jobs, workers=args.workers, threads=args.threads, pin=args.threads == 1, on_result=save)
     runs = finished_runs()
     if runs:
         text = table(runs)

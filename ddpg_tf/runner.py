@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import multiprocessing
 import os
+import signal
 from collections.abc import Callable, Mapping, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from typing import Any
@@ -31,6 +32,7 @@ ResultCallback = Callable[[int, Any], None]
 
 def _start_worker(cores: Any, threads: int) -> None:
     """In a fresh worker, before TensorFlow loads: take one core of the queue, and the thread count."""
+    signal.signal(signal.SIGINT, signal.default_int_handler)  # Ctrl-C reaches the job (train checkpoints on it)
     core = cores.get()
     if core is not None and hasattr(os, "sched_setaffinity"):
         os.sched_setaffinity(0, {core})
@@ -43,7 +45,11 @@ def _start_worker(cores: Any, threads: int) -> None:
 def _call(function: Callable[..., Any], job: Job) -> dict[str, Any]:
     from ddpg_tf.threads import intra_op_threads
 
-    return {"result": function(**job), "pid": os.getpid(), "threads": intra_op_threads(),
+    try:
+        result = function(**job)
+    except KeyboardInterrupt:  # the job has stopped (train has checkpointed): the worker stops too
+        os._exit(130)
+    return {"result": result, "pid": os.getpid(), "threads": intra_op_threads(),
             "cores": sorted(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else None}  # fmt: skip
 
 
@@ -85,14 +91,23 @@ def run_jobs(
         queue = context.Queue()
         for i in range(workers):
             queue.put(cores[i] if pin and workers <= len(cores) else None)
-        with ProcessPoolExecutor(workers, mp_context=context, initializer=_start_worker,
-                                 initargs=(queue, threads)) as pool:  # fmt: skip
+        before = set(multiprocessing.active_children())
+        pool = ProcessPoolExecutor(workers, mp_context=context, initializer=_start_worker, initargs=(queue, threads))
+        try:
             futures = {pool.submit(_call, function, job): i for i, job in enumerate(jobs)}
             for future in as_completed(futures):
                 i = futures[future]
                 outcomes[i] = future.result()
                 if on_result is not None:
                     on_result(i, outcomes[i]["result"])
+        except KeyboardInterrupt:
+            # Ctrl-C stops every job, not only this process: queued ones never start, and the
+            # running ones get it too (train checkpoints on it), then the pool is waited for.
+            for worker in set(multiprocessing.active_children()) - before:
+                os.kill(worker.pid, signal.SIGINT)
+            pool.shutdown(wait=True, cancel_futures=True)  # the workers exit once their job has stopped
+            raise
+        pool.shutdown(wait=True)
     return outcomes if with_worker else [outcome["result"] for outcome in outcomes]
 
 

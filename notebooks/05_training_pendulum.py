@@ -31,7 +31,7 @@
 # Q-function) can load it instead of training again.
 #
 # Pendulum's reward per step is between about [-16.3](https://gymnasium.farama.org/environments/classic_control/pendulum/) (hanging down, spinning, full
-# torque: $-(\pi^2 + 0.1 \cdot 8^2 + 0.001 \cdot 2^2)$) and 0 (upright, still, no torque), so
+# torque: $-(\pi^2 + 8^2/10 + 2^2/1000)$) and 0 (upright, still, no torque), so
 # an episode of 200 steps scores between about -3255 ($200 \times$ [-16.27](https://gymnasium.farama.org/environments/classic_control/pendulum/)) and 0.
 # A policy that swings the pendulum up and holds it there scores anywhere between about 0
 # and -370, depending mostly on where the episode starts: notebook 06 tests the agent

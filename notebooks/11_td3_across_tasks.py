@@ -15,15 +15,19 @@
 # %% [markdown]
 # # 11 · DDPG against TD3 on harder tasks
 #
-# Notebook 10 measured the critic's bias on Pendulum: DDPG's critic ended about +23 above
-# the true discounted return of its own policy, TD3's changes removed that, and the test
-# returns hardly moved, because Pendulum is easy. This notebook asks the same two
-# questions where the task is harder:
+# Notebook 10 measured the critic's bias on Pendulum: DDPG's critic ended about
+# [+23.1](10_td3_overestimation.ipynb) above the true discounted return of its own policy, TD3's
+# changes turned that into a smaller underestimate (final bias
+# [-17.0](10_td3_overestimation.ipynb), [-2.6](10_td3_overestimation.ipynb) averaged over the
+# second half), and the test returns hardly moved, because Pendulum is easy. This notebook
+# asks the same two questions where the task is harder:
 #
 # 1. **How large is DDPG's bias on LunarLander** (the continuous version, `continuous=True`),
 #    and does TD3 remove it there too?
 # 2. **Does TD3 score better** than DDPG at the same budget on Pendulum, LunarLander and
 #    BipedalWalker, and how do both compare with the published rl-baselines3-zoo figures?
+#    Sections 1 to 4 answer it at this package's budgets and settings; section 5 with the
+#    zoo's own settings and budgets.
 #
 # **Terms used below** (from notebooks 04 and 10): the *bias* at a start state $s_0$ is the
 # critic's estimate $Q(s_0, \mu(s_0))$ minus the discounted return $\sum_t \gamma^t r_t$ that the
@@ -156,31 +160,48 @@ plt.show()
 # the true return it is measured against.
 
 # %%
-print(f"{'algorithm':9s} | seed | final bias | mean bias, 2nd half | final true return | final estimate")
+print(f"{'algorithm':9s} | seed | final bias | mean bias, 2nd half | final true return | final estimate | ratio")
 for algorithm in ("DDPG", "TD3"):
+    finals, lates = [], []
     for run in runs_of(LANDER, algorithm):
         probes = run["probes"]
         late = [p["bias"] for p in probes if p["steps"] >= run["steps"] / 2]
+        finals.append(probes[-1]["bias"])
+        lates.append(np.mean(late))
         print(f"{algorithm:9s} | {run['seed']:4d} | {probes[-1]['bias']:+10.1f} | {np.mean(late):+19.1f} | "
-              f"{probes[-1]['return']:17.1f} | {probes[-1]['estimate']:14.1f}")
+              f"{probes[-1]['return']:17.1f} | {probes[-1]['estimate']:14.1f} | "
+              f"{probes[-1]['estimate'] / probes[-1]['return']:5.2f}")
+    print(f"{algorithm:9s} | mean | {np.mean(finals):+10.1f} | {np.mean(lates):+19.1f} |")
+
+# %% [markdown]
+# During the random warm-up the probes measure actors that have only just begun to learn:
+
+# %%
+for algorithm in ("DDPG", "TD3"):
+    for run in runs_of(LANDER, algorithm):
+        early = [p for p in run["probes"] if p["steps"] <= WARMUP]
+        print(f"{algorithm} seed {run['seed']}, first {WARMUP:,} steps: true returns "
+              f"{min(p['return'] for p in early):+7.1f} to {max(p['return'] for p in early):+6.1f}, "
+              f"estimates {min(p['estimate'] for p in early):+6.1f} to {max(p['estimate'] for p in early):+6.1f}")
 
 # %% [markdown]
 # **What the bias plots show.** During the first 10 000 steps the agents act at random
 # (the warm-up), but they already learn from those steps, and the probe runs their
-# current actors: these crash (true returns from -397 to -9) while the critics, near
-# their initial zero, say about 0. That is the spike at the left, the same untrained gap
-# notebook 10 found on Pendulum. After it the two algorithms part:
+# current actors. Their true returns swing widely, from crashes (down to -652.7) to
+# near-zero hovering (up to +28.0), while the critics' estimates, starting near zero,
+# stay between -11.6 and +54.9. That is the spike at the left, the
+# same untrained gap notebook 10 found on Pendulum. After it the two algorithms part:
 #
 # - **DDPG's critic overestimates, by more than the value itself.** Its bias climbs to
 #   about +100 to +130 (mean of the seeds) between 50 000 and 100 000 steps, peaking at
 #   +181, +222 and +100 on the three seeds, and ends at +65.4, +69.3 and +51.4 (mean
-#   +62.0; +90.0 averaged over the second half). At the end its estimates, 88 to 103,
-#   are about 2.7 times the discounted return its policy really collects from these
+#   +62.1; +90.0 averaged over the second half). At the end its estimates, 88 to 103,
+#   are 2.39 to 3.14 times the discounted return its policy really collects from these
 #   start states, 32 to 38. On Pendulum the same measurement gave +23 against a true
 #   value of about -100: on LunarLander the bias is larger in absolute terms and far
 #   larger relative to the value.
 # - **TD3's critic tracks the truth.** Its bias ends at -12.4, +7.5 and -9.4 (mean
-#   -4.8; +7.0 over the second half), with short excursions up to +83 and +77 on two
+#   -4.7; +7.0 over the second half), with short excursions up to +83 and +77 on two
 #   seeds that come back down. Its estimates end at 27 to 34 against true returns of 27
 #   to 41.
 
@@ -211,23 +232,30 @@ for algorithm in ("DDPG", "TD3"):
     for run in runs_of(LANDER, algorithm):
         means = [e["mean"] for e in run["evaluations"]]
         best = int(np.argmax(means))
+        solved = next((e for e in run["evaluations"] if e["mean"] >= 200), None)
+        first = f"first >= 200 at {solved['steps']:,} steps ({solved['mean']:.1f})" if solved else "never >= 200"
         print(f"{algorithm} seed {run['seed']}: best evaluation {means[best]:6.1f} at "
-              f"{run['evaluations'][best]['steps'] / 1000:.0f}k steps, last {means[-1]:6.1f}, "
+              f"{run['evaluations'][best]['steps'] / 1000:.0f}k steps, last {means[-1]:6.1f} "
+              f"at {run['evaluations'][-1]['steps']:,} of {run['steps']:,} steps, {first}, "
               f"final test {run['test_mean']:6.1f}")
 
 # %% [markdown]
 # The two algorithms' evaluations run close together for most of the budget, between
 # about -150 and +50 from 10 000 to 110 000 steps. In the last 40 000 steps DDPG's runs climb:
-# seed 0 evaluates above 200 from about 120 000 steps (best 260.6) and tests at 233.2, seed
-# 2 reaches 141.1, seed 1 only 53.0. TD3's seed 0 touched 187.3 at 81 000 steps but did not
+# seed 0 first evaluates above 200 at 107 648 steps (200.5; best 260.6) and tests at 233.2,
+# seed 2 reaches 141.1, seed 1 only 53.0. (The curves stop where the seed with the fewest
+# evaluations stops, at 133 441 steps: evaluations come every 20 episodes, and episodes differ
+# in length.) TD3's seed 0 touched 187.3 at 81 000 steps but did not
 # stay there (last evaluation -12.7, test 55.2), and its other seeds stay below 20. So on
-# this task and budget, the critic that overestimates by a factor of about 2.7 produced the
+# this task and budget, the critic that overestimates by a factor of 2.39 to 3.14 produced the
 # better policies, and the one that tracks the truth learned more slowly. Two of TD3's
 # changes plausibly slow it (not measured apart here): the actor takes one step for every
 # two of the critic's, half as many policy updates in the same budget (on Pendulum,
 # notebook 10 saw the delay slow early learning), and targets built from the smaller of
-# two critics pass optimistic values on more cautiously. Whether TD3 catches up at the zoo's 300 000
-# steps, where the zoo reports 207 ± 68 for TD3 and 230 ± 92 for DDPG, is not measured here.
+# two critics pass optimistic values on more cautiously. At the zoo's 300 000 steps the zoo
+# itself reports TD3 below DDPG on this task
+# ([207 ± 68 against 230 ± 92](https://github.com/DLR-RM/rl-baselines3-zoo/blob/master/benchmark.md)),
+# which agrees with what we see; section 5 runs that budget with the zoo's settings.
 
 # %% [markdown]
 # On BipedalWalker, the noise-free evaluation returns of both algorithms (5 episodes every
@@ -257,12 +285,43 @@ for algorithm in ("DDPG", "TD3"):
 # %% [markdown]
 # Neither algorithm learns to walk in 150 000 steps: every evaluation of every seed lies
 # between -181 and -71 (the task charges -100 for a fall; a walker that reaches the end
-# scores about 300). DDPG's seeds 0 and 2 end on their best evaluations (-85.2 and -70.7),
-# so they may still have been improving, but their evaluations swing by 50 to 80 from one
-# to the next, too much to call a trend. TD3's seed 1 settles on one behaviour from about
+# scores about 300). DDPG's seed 2 ends on its best evaluation (-70.7) and seed 0 near its
+# best (-85.2 against -83.4), so they may still have been improving, but their evaluations
+# swing by 50 to 80 from one to the next, too much to call a trend. TD3's seed 1 settles on one behaviour from about
 # 12 000 steps and repeats it: all its 159 evaluations give -123.5 to -123.9. There are
 # so many because its episodes are short: one evaluation every 20 episodes makes about
 # 3 200 training episodes in 150 000 steps, under 50 steps each (it falls almost at once).
+#
+# The BipedalWalker runs probed their critics too (every 10 training episodes, 5 start
+# states). One line per seed, in each algorithm's colour:
+
+# %%
+figure, ax = plt.subplots(figsize=(7.5, 4))
+for algorithm, color in (("DDPG", "C0"), ("TD3", "C1")):
+    for run, style in zip(runs_of(WALKER, algorithm), ("-", "--", ":")):
+        steps = np.array([p["steps"] for p in run["probes"]]) / 1000
+        ax.plot(steps, [p["bias"] for p in run["probes"]], style, color=color, label=f"{algorithm} seed {run['seed']}")
+ax.axhline(0, color="black", linewidth=0.8)
+ax.set_xlabel("environment steps (thousands)")
+ax.set_ylabel("bias: estimate - true return")
+ax.set_title("Critic bias on BipedalWalker-v3, per seed")
+ax.legend(fontsize=7, ncol=2)
+ax.grid(alpha=0.3)
+figure.tight_layout()
+plt.show()
+for algorithm in ("DDPG", "TD3"):
+    for run in runs_of(WALKER, algorithm):
+        biases = [p["bias"] for p in run["probes"]]
+        late = [p["bias"] for p in run["probes"] if p["steps"] >= run["steps"] / 2]
+        print(f"{algorithm} seed {run['seed']}: {len(biases)} probes, final bias {biases[-1]:+7.1f}, "
+              f"mean over the second half {np.mean(late):+7.1f}, true return at the end {run['probes'][-1]['return']:+7.1f}")
+
+# %% [markdown]
+# DDPG overestimates on BipedalWalker too, though its policies never walk: its critics end
+# +36.5 to +49.3 above the true returns (+56.3 to +60.9 averaged over the second half),
+# while the true returns at the end lie between -22.9 and -9.8. TD3's end within -3.5 to
+# +5.2 of theirs. The same pattern as on LunarLander, on a task neither algorithm learns
+# at this budget.
 
 # %% [markdown]
 # ## 3. DDPG against TD3 across tasks
@@ -300,27 +359,89 @@ for env_id in ("Pendulum-v1", "LunarLander-v3", "BipedalWalker-v3"):
 # ## 4. What the runs show
 #
 # From the 18 runs above (3 seeds per task and algorithm, 2-core CPU, one run at a time;
-# training took 40 to 59 s per run on Pendulum, 321 to 374 s on LunarLander and 332 to 463 s
-# on BipedalWalker):
+# the training times per run are printed at the top):
 #
 # - **The bias is real and large on LunarLander.** DDPG's critic ends +51 to +69 above the
-#   true discounted return of its own noise-free policy, about 2.7 times that return, and
+#   true discounted return of its own noise-free policy, 2.39 to 3.14 times that return, and
 #   was up to +100 to +220 above it in the middle of training. TD3's critic ends within -12
-#   to +8 of the truth. On Pendulum (notebook 10) the same measurement gave +23 for DDPG,
-#   about a fifth of the value; TD3's changes remove the bias on both tasks.
+#   to +8 of the truth. On Pendulum (notebook 10) the same measurement gave
+#   [+23.1](10_td3_overestimation.ipynb) for DDPG, about a fifth of the value, and TD3's
+#   changes overshot into an underestimate there (final [-17.0](10_td3_overestimation.ipynb)).
 # - **Removing the bias did not buy better returns at these budgets.** TD3 tests at
 #   -127.7 ± 14.8 on Pendulum (DDPG -139.7 ± 10.6, within the seed spread), -7.1 ± 46.6 on
 #   LunarLander (DDPG 116.0 ± 103.4, better on each of the three seeds) and -152.0 ± 21.3 on
-#   BipedalWalker (DDPG -122.1 ± 13.5; neither walks). With three seeds and spreads this
-#   wide, only "TD3 was not better here" is safe to say.
-# - **Our budgets are smaller than the published ones.** The zoo's figures come from
+#   BipedalWalker (DDPG -122.1 ± 13.5; neither walks). The ± is the (population) standard
+#   deviation of the three seeds' test means. With three seeds and spreads this wide, only
+#   "TD3 was not better here" is safe to say.
+# - **These budgets and settings are not the published ones.** The zoo's figures come from
 #   300 000 steps on LunarLander (twice ours) and 1 000 000 on BipedalWalker (almost seven
-#   times ours), with settings tuned per task and algorithm; ours are the tutorial's, with
-#   the exploration changes of `benchmarks/environments.py`. At the zoo's budgets TD3's
-#   slower start may well be made up: the TD3 paper reports its gains over about a million
-#   steps. Running those budgets here would take about 12 minutes per seed on LunarLander
-#   (300 000 steps) and 50 on BipedalWalker (1 000 000), at the speeds above; `benchmarks/environments.py` resumes, so it can be
-#   spread over several sittings.
+#   times ours), with the zoo's settings for each task, the same for DDPG and TD3; ours are
+#   the tutorial's, with the exploration changes of `benchmarks/environments.py`. Section 5
+#   runs the zoo's settings at the zoo's budgets.
+
+# %% [markdown]
+# ## 5. At the zoo's budgets and settings
+#
+# `benchmarks/published_budgets.py` trains DDPG and TD3 with the presets of
+# `ddpg_tf.presets`: rl-baselines3-zoo's published settings for each task (the same for both
+# algorithms but for TD3's three changes) at the zoo's step budget, then tests each final
+# policy on 100 noise-free episodes. Each finished run is a small file in
+# `benchmarks/results/published/`; this section reads them. The zoo's figure is one trained
+# agent's mean and standard deviation over its test episodes; each seed here is reported
+# the same way, and the seeds together as the mean of their means.
+
+# %%
+from ddpg_tf.presets import preset
+
+PUBLISHED = Path("..") / "benchmarks" / "results" / "published"
+published = [json.loads(path.read_text()) for path in sorted(PUBLISHED.glob("*.json"))]
+names = sorted({run["preset"] for run in published}, key=lambda name: (name.split("-", 2)[2], name))
+print(f"{len(published)} finished runs")
+print(f"{'preset':32s} | {'steps':>9s} | per seed: test mean ± std over 100 episodes {'':20s} | mean of seeds | zoo "
+      "(one agent) | minutes per run")
+for name in names:
+    mine = sorted((run for run in published if run["preset"] == name), key=lambda run: run["seed"])
+    each = "; ".join(f"seed {r['seed']}: {np.mean(r['test_rewards']):6.1f} ± {np.std(r['test_rewards']):5.1f}"
+                     for r in mine)
+    zoo = preset(name).published
+    minutes = ", ".join(f"{r['train_seconds'] / 60:.1f}" for r in mine)
+    print(f"{name:32s} | {mine[0]['train_settings']['max_total_steps']:9,d} | {each:66s} | "
+          f"{np.mean([np.mean(r['test_rewards']) for r in mine]):13.1f} | {zoo.mean:7.1f} ± {zoo.std:5.1f} | {minutes}")
+print("threads per run:", sorted({(run["preset"], run["machine"]["threads"]) for run in published}))
+
+# %%
+tasks = sorted({name.split("-", 2)[2] for name in names})
+figure, axes = plt.subplots(1, len(tasks), figsize=(5.5 * len(tasks), 3.8), squeeze=False)
+for ax, task in zip(axes[0], tasks):
+    for algorithm, color in (("ddpg", "C0"), ("td3", "C1")):
+        mine = sorted((r for r in published if r["preset"] == f"zoo-{algorithm}-{task}"), key=lambda r: r["seed"])
+        for run, style in zip(mine, ("-", "--", ":")):
+            steps = np.array([e["steps"] for e in run["evaluations"]]) / 1000
+            ax.plot(steps, [e["mean"] for e in run["evaluations"]], style, color=color,
+                    label=f"{algorithm.upper()} seed {run['seed']}")
+        if mine:
+            ax.axhline(preset(f"zoo-{algorithm}-{task}").published.mean, color=color, linewidth=0.8, alpha=0.6)
+    ax.set_title(f"{task}: evaluations (thin lines: the zoo's figures)", fontsize=10)
+    ax.set_xlabel("environment steps (thousands)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+axes[0][0].set_ylabel("evaluation return (5 noise-free episodes)")
+figure.tight_layout()
+plt.show()
+
+# %% [markdown]
+# **What these runs show so far.** On Pendulum, at the zoo's own budget and settings, DDPG
+# and TD3 test alike: every seed between -139.6 and -136.0, above the zoo's -152.1 and
+# -151.9. The ± over 100 test episodes (85 to 90) is the spread over start states, as in
+# the zoo's figure, not a spread over seeds: the seeds' means lie within a few points of
+# each other. On LunarLander, with the zoo's settings at its 300 000 steps, TD3's seed 0
+# lands: 225.1 ± 80.7 over its 100 test episodes, level with the zoo's 207.5 ± 67.6, where
+# at this package's settings and half the budget (section 3) no TD3 seed landed. The
+# other LunarLander seeds, DDPG's LunarLander runs and BipedalWalker's million-step runs
+# are still to be made (`benchmarks/published_budgets.py` resumes them from their
+# checkpoints); until they are, this section cannot say whether TD3 beats DDPG at the
+# zoo's budgets. The Pendulum runs ran two side by side, one thread each; the LunarLander
+# run alone on two threads.
 #
 # ## References
 #
@@ -329,4 +450,4 @@ for env_id in ("Pendulum-v1", "LunarLander-v3", "BipedalWalker-v3"):
 # - T. Lillicrap et al. (2015). *Continuous control with deep reinforcement learning.*
 #   arXiv:1509.02971. (DDPG.)
 # - A. Raffin et al., *RL Baselines3 Zoo* (github.com/DLR-RM/rl-baselines3-zoo): the
-#   published figures quoted in the table.
+#   published figures quoted in the tables, from its v1.0 `benchmark.md`.

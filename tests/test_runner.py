@@ -45,3 +45,45 @@ def test_ray_backend_runs_each_call_on_the_thread_count_given():
     pytest.importorskip("ray", reason="Ray is the optional extra: pip install -r requirements-ray.txt")
     outcomes = run_jobs(intra_op_threads, [{}, {}], backend="ray", threads=1, with_worker=True)
     assert [outcome["result"] for outcome in outcomes] == [1, 1]
+
+
+SCRIPT = """
+import signal, sys
+signal.signal(signal.SIGINT, signal.default_int_handler)  # as in a terminal, even when started in the background
+from ddpg_tf.evaluation import train_and_test
+from ddpg_tf.runner import run_jobs
+if __name__ == "__main__":
+    jobs = [{"env_id": "Pendulum-v1", "seed": seed, "episodes": 500, "test_episodes": 1, "update_every": 50,
+             "hyperparameters": {"hidden_units": (8, 8), "jit_compile": False},
+             "checkpoint_dir": sys.argv[1] + f"/seed{seed}", "checkpoint_every": 1} for seed in range(3)]
+    try:
+        run_jobs(train_and_test, jobs, workers=1)
+    except KeyboardInterrupt:
+        print("stopped")
+"""
+
+
+def test_ctrl_c_stops_every_job_and_the_running_one_checkpoints(tmp_path):
+    import signal
+    import subprocess
+    import sys
+    import time
+    from pathlib import Path
+
+    script = tmp_path / "run.py"
+    script.write_text(SCRIPT)
+    root = Path(__file__).resolve().parent.parent
+    process = subprocess.Popen([sys.executable, str(script), str(tmp_path)], cwd=root, stdout=subprocess.PIPE,
+                               text=True, env={**os.environ, "PYTHONPATH": str(root)})  # fmt: skip
+    progress = tmp_path / "seed0" / "latest" / "progress.json"
+    deadline = time.monotonic() + 120
+    while not progress.exists() and time.monotonic() < deadline:
+        time.sleep(0.5)
+    assert progress.exists(), "the first job never checkpointed"
+    process.send_signal(signal.SIGINT)
+    output, _ = process.communicate(timeout=60)
+    assert "stopped" in output
+    assert not (tmp_path / "seed1").exists() and not (tmp_path / "seed2").exists()  # the queued jobs never started
+    import json
+
+    assert 1 <= len(json.loads(progress.read_text())["rewards"]) < 500
