@@ -143,7 +143,9 @@ PRESETS["td3-paper"] = Preset(
     hyperparameters={"gamma": 0.99, "buffer_capacity": 1_000_000, "learning_starts": 0, "actor_lr": 1e-3,
                      "critic_lr": 1e-3, "hidden_units": (400, 300), "critic_action_layer": 0, "tau": 0.005,
                      "noise_type": "gaussian", **TD3_CHANGES},
-    noise_fraction=0.1, batch_size=100, update_every="episode",  # trains after each episode, from the first
+    # N(0, 0.1) exploration: absolute in that code, a fraction of max_action since its 2018-09 fix (the same on
+    # MuJoCo's [-1, 1] actions); it trains after each episode, from the first
+    noise_fraction=0.1, batch_size=100, update_every="episode",
     warmup_steps=10_000,  # "start_timesteps": purely random actions first
 )  # fmt: skip
 PRESETS["td3-authors"] = Preset(
