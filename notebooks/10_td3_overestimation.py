@@ -207,7 +207,8 @@ plt.show()
 # %% [markdown]
 # The bias itself, estimate minus truth, all four variants on one axis. The first few
 # thousand steps are the untrained critic catching up (the +690 above); the right panel
-# zooms in on the second half of training, where each critic has settled.
+# zooms in on the second half of training, where the critics move more slowly (none has
+# stopped moving).
 
 # %%
 figure, (whole, late) = plt.subplots(1, 2, figsize=(12, 4))
@@ -271,13 +272,13 @@ for name in VARIANTS:
 # ## 5. What the runs show
 #
 # From the full run above (3 seeds per variant, 100 episodes each; the runs took 61-90 s
-# each, measured while other work shared the two cores, so the times say little about
-# the variants' cost):
+# each, bias probes and evaluations included, measured while other work shared the two
+# cores, so the times say little about the variants' cost):
 #
 # - **DDPG overestimates, and the overestimation grows.** Every critic starts far above
-#   the truth (the untrained +690) and comes down as the policy learns to swing up, by
-#   about 5 000-7 500 steps. DDPG's critic then crosses the truth and keeps climbing above
-#   it: its bias is about +2 at 10 000 steps and +23.1 at the end (mean of the seeds'
+#   the truth (the untrained +690) and comes down as the policy learns to swing up; DDPG's
+#   by about 5 000-7 500 steps (TD3's more slowly, below). DDPG's critic then crosses the
+#   truth and keeps climbing above it: its bias is about +2 at 10 000 steps and +23.1 at the end (mean of the seeds'
 #   final measurements +16.8, +31.0, +21.4; +15.5 averaged over the second half). Against
 #   a true discounted return of about -100 from these start states, that is a critic
 #   about a fifth too optimistic about its own policy.
@@ -287,7 +288,8 @@ for name in VARIANTS:
 #   line in its panel) while its estimate did not.
 # - **Target smoothing and the delay push the bias below zero.** With smoothing the
 #   critic underrates its policy by about 12-15 (final -12.2, second half -15.1); with the
-#   delay as well (TD3) the final bias is -17.0. TD3's critic also comes down more slowly
+#   delay as well (TD3) the final bias is -17.0, though only -2.6 averaged over the second
+#   half: its underestimate is largest at the end. TD3's critic also comes down more slowly
 #   (it is still about +28 at 10 000 steps), because its actor and targets move half as
 #   often: its evaluation returns lag behind the others' for the first 10 000 steps
 #   (-1410 at 2 000 steps against -610 to -970 for the others).
@@ -300,8 +302,10 @@ for name in VARIANTS:
 #   makes the same measurement on LunarLander and compares DDPG with TD3 on LunarLander
 #   and BipedalWalker.
 #
-# The DDPG row is the same run as the README's Pendulum benchmark (same settings and
-# seeds): its test returns, -127.3, -153.2 and -138.5, match that table to the digit.
+# The DDPG row is the same run as the Pendulum DDPG row of the
+# [table across environments](../benchmarks/README.md#across-environments-five-tasks-three-seeds-each)
+# (same settings and seeds): its test returns, -127.3, -153.2 and -138.5, match that table to
+# the digit.
 #
 # ## References
 #
