@@ -137,6 +137,9 @@ def curve(run: dict[str, Any], evaluated: bool) -> tuple[np.ndarray, np.ndarray]
     return np.array(run["curve_steps"]) / 1000, moving_average(run["train_rewards"], min(10, len(run["train_rewards"])))
 
 
+SEED_SHADES = {"DDPG": ["#1f77b4", "#6baed6", "#08306b"], "TD3": ["#d62728", "#f4a582", "#67001f"]}
+
+
 def plot(runs: list[dict[str, Any]], path: Path) -> None:
     """One panel per task. A task whose every run has evaluations shows what the noise-free
     policy scored; one with older runs shows every run's (noisy) training episodes, so that
@@ -152,12 +155,15 @@ def plot(runs: list[dict[str, Any]], path: Path) -> None:
         mine = [r for r in runs if r["env"] == env_id]
         evaluated = all(r.get("evaluations") for r in mine)
         values = []
-        for r in mine:
+        for r in sorted(mine, key=lambda r: (algorithm_of(r) != "DDPG", r["seed"])):
             algorithm = algorithm_of(r)
             steps, returns = curve(r, evaluated)
             values.extend(returns)
+            # one hue per algorithm (blues: DDPG, reds: TD3), one shade per seed
+            shades = SEED_SHADES[algorithm]
             axes.plot(steps, returns, "-" if algorithm == "DDPG" else "--", marker="o" if evaluated else None,
-                      markersize=2, color=f"C{r['seed']}", label=f"{algorithm} seed {r['seed']}")  # fmt: skip
+                      markersize=2, linewidth=1.0 if algorithm == "DDPG" else 1.6,
+                      color=shades[r["seed"] % len(shades)], label=f"{algorithm} seed {r['seed']}")  # fmt: skip
         for algorithm, zoo, style in (("DDPG", SETTINGS[env_id]["zoo"], "-."), ("TD3", ZOO_TD3.get(env_id), ":")):
             if zoo is not None and any(algorithm_of(r) == algorithm for r in mine):
                 axes.axhline(zoo["mean"], color="grey", linestyle=style,
@@ -174,7 +180,7 @@ def plot(runs: list[dict[str, Any]], path: Path) -> None:
         axes.legend(fontsize=6.5)
     shown = sorted({algorithm_of(r) for r in runs})
     figure.suptitle(f"{' and '.join(shown)} learning curves (ddpg_tf, settings in benchmarks/environments.py; "
-                    "solid: DDPG, dashed: TD3)", fontsize=11)  # fmt: skip
+                    "solid blues: DDPG, dashed reds: TD3)", fontsize=11)  # fmt: skip
     figure.tight_layout()
     figure.savefig(path, dpi=90)
 
