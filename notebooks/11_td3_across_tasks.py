@@ -408,6 +408,12 @@ for name in names:
     print(f"{name:32s} | {mine[0]['train_settings']['max_total_steps']:9,d} | {each:66s} | "
           f"{np.mean([np.mean(r['test_rewards']) for r in mine]):13.1f} | {zoo.mean:7.1f} ± {zoo.std:5.1f} | {minutes}")
 print("threads per run:", sorted({(run["preset"], run["machine"]["threads"]) for run in published}))
+print("\nLunarLander test episodes per seed: median, and how many of 100 scored 200 or more (a landing)")
+for run in published:
+    if "LunarLander" in run["preset"]:
+        tests = np.array(run["test_rewards"])
+        print(f"  {run['preset']} seed {run['seed']}: median {np.median(tests):6.1f}, {int((tests >= 200).sum())} of "
+              f"{len(tests)} at 200 or more, lowest {tests.min():6.1f}")
 
 # %%
 tasks = sorted({name.split("-", 2)[2] for name in names})
@@ -434,14 +440,22 @@ plt.show()
 # and TD3 test alike: every seed between -139.6 and -136.0, above the zoo's -152.1 and
 # -151.9. The ± over 100 test episodes (85 to 90) is the spread over start states, as in
 # the zoo's figure, not a spread over seeds: the seeds' means lie within a few points of
-# each other. On LunarLander, with the zoo's settings at its 300 000 steps, TD3's seed 0
-# lands: 225.1 ± 80.7 over its 100 test episodes, level with the zoo's 207.5 ± 67.6, where
-# at this package's settings and half the budget (section 3) no TD3 seed landed. The
-# other LunarLander seeds, DDPG's LunarLander runs and BipedalWalker's million-step runs
-# are still to be made (`benchmarks/published_budgets.py` resumes them from their
-# checkpoints); until they are, this section cannot say whether TD3 beats DDPG at the
-# zoo's budgets. The Pendulum runs ran two side by side, one thread each; the LunarLander
-# run alone on two threads.
+# each other.
+#
+# On LunarLander, with the zoo's settings at its 300 000 steps, both algorithms' first
+# seeds land, which at this package's settings and half the budget only one DDPG seed of
+# three did (section 3). TD3's seed 0 tests at 225.1 ± 80.7 over its 100 test episodes, level
+# with the zoo's 207.5 ± 67.6, and lands in 80 of them (median 253.6). DDPG's seed 0 tests
+# at 147.3 ± 136.6, below the zoo's 230.2 ± 92.4: its median episode lands (222.6), 56 of
+# 100 do, and the rest crash or hover, down to -263.6. Its evaluations swing between
+# crashing and landing until the end of the budget, where TD3's stay above 150 from about
+# 180 000 steps on. One seed each is not a comparison of the algorithms: the zoo's own
+# single runs have TD3 below DDPG on this task. The other LunarLander seeds and
+# BipedalWalker's million-step runs are still to be made (`benchmarks/published_budgets.py`
+# resumes them from their checkpoints); until they are, this section cannot say whether TD3
+# beats DDPG at the zoo's budgets. The Pendulum runs ran two side by side, one thread each;
+# the LunarLander runs one at a time on two threads (DDPG's was stopped once and resumed
+# from its checkpoint; its time counts the work kept).
 #
 # ## References
 #
