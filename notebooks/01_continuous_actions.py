@@ -141,7 +141,9 @@ for joints in range(1, 8):
 # ## Measured: an argmax over a grid of actions
 #
 # Even with a critic network $Q(s, a)$ that takes the action as an input (as DDPG's
-# critic does), picking the best action by search means scoring every grid point.
+# critic does; the *critic* is the network that estimates how good an action is in a
+# state, notebook 02 builds it), picking the best action by search means scoring every
+# grid point.
 # Below, the course's `Critic` (the tutorial's 400-300 network) scores every action
 # of a grid with 7 bins per joint for one state, for 1 to `max_joints` joints, and
 # we record the time of that argmax and the memory of the grid of actions plus the
@@ -150,7 +152,9 @@ for joints in range(1, 8):
 # forward pass whatever the number of joints.
 #
 # These are timings on a shared 2-core CPU machine; read them as orders of
-# magnitude.
+# magnitude. (`budget(full, quick)`, from `ddpg_tf.course`, picks the first number in a
+# full run and the second in the *quick mode* the tests run with, `DDPG_QUICK=1`: every
+# notebook uses it to shrink its long runs, and the outputs you read are a full run's.)
 
 # %%
 bins = 7

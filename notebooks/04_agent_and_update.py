@@ -16,8 +16,10 @@
 # # 4. The agent and its update
 #
 # `DDPGAgent` ties together the pieces of the last notebooks: an actor and a critic,
-# a **target copy** of each, two Adam optimizers, a replay buffer and exploration
-# noise. Its `update` does three things on a sampled minibatch:
+# a **target copy** of each, two Adam optimizers (Adam: gradient descent with a
+# per-weight step size from running averages of the gradient and its square), a replay
+# buffer and exploration noise (random changes to the actor's actions, so that it tries
+# actions it would not choose). Its `update` does three things on a sampled minibatch:
 #
 # 1. **critic step**: regress $Q(s, a)$ on the Bellman target
 #    $y = r + \gamma\,(1 - d)\,Q'(s', \mu'(s'))$, computed with the *target* networks, the
@@ -90,8 +92,9 @@ print("buffer size:", agent.buffer.size())
 # %% [markdown]
 # ## One update, written out
 #
-# The three steps below are the body of the package's update, in plain eager
-# TensorFlow. The Bellman target needs no gradient, so it is computed before the
+# The three steps below are the body of the package's update, in plain *eager*
+# TensorFlow (each operation runs as soon as Python reaches it, unlike a compiled
+# `tf.function`). The Bellman target needs no gradient, so it is computed before the
 # tape starts recording.
 #
 # Written out for a minibatch of $N$ transitions $(s_i, a_i, r_i, s'_i, d_i)$, with
@@ -181,7 +184,8 @@ print(f"soft update: largest |target - online| weight gap {before:.3e} -> {targe
 #
 # **Check against the package.** Two agents with the same seed start with the same
 # weights and the same buffer random generator. One runs the hand-written update
-# above, the other the package's XLA-compiled `update`, five times each on the same
+# above, the other the package's `update`, compiled with XLA (TensorFlow's compiler, which
+# fuses a whole step into one program), five times each on the same
 # transitions; then all four networks are compared.
 
 # %%

@@ -41,7 +41,8 @@
 #   has no such gap; OpenAI Baselines offered it as an option.
 #
 # The tutorial's defaults stay the package's defaults. This notebook measures what each
-# of the first two changes does, alone, on Pendulum and on a MuJoCo arm.
+# of the first two changes does, alone, on Pendulum and on a MuJoCo arm (MuJoCo: the physics
+# simulator behind gymnasium's robot tasks, here `Reacher-v5`).
 
 # %%
 import ddpg_tf  # first: importing it hides TensorFlow's start-up log lines
