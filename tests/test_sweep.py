@@ -66,3 +66,12 @@ def test_command_line_sweep_writes_records_and_plot(tmp_path):
     bad = subprocess.run([sys.executable, "-m", "ddpg_tf", "sweep", "--param", "tau"], cwd=ROOT,
                          capture_output=True, text=True, timeout=120)  # fmt: skip
     assert bad.returncode == 2 and "expected NAME=V1,V2" in bad.stderr
+
+
+def test_a_sweep_on_workers_gives_each_trial_its_record_in_order():
+    """``workers=2``: the settings run side by side (one thread each), and every trial keeps its place."""
+    values = {"hidden_units": [(8, 8), (16, 8)]}  # small networks: this tests the plumbing, not learning
+    side_by_side = sweep(values, [0], verbose=False, workers=2, **TINY)  # tests/test_runner.py: same numbers
+    assert [r["value"] for r in side_by_side] == [(8, 8), (16, 8)]  # as in any order of workers
+    assert side_by_side[0]["train_rewards"] != side_by_side[1]["train_rewards"]
+    assert {r["threads"] for r in side_by_side} == {1}
