@@ -442,20 +442,21 @@ plt.show()
 # the zoo's figure, not a spread over seeds: the seeds' means lie within a few points of
 # each other.
 #
-# On LunarLander, with the zoo's settings at its 300 000 steps, both algorithms' first
-# seeds land, which at this package's settings and half the budget only one DDPG seed of
-# three did (section 3). TD3's seed 0 tests at 225.1 ± 80.7 over its 100 test episodes, level
-# with the zoo's 207.5 ± 67.6, and lands in 80 of them (median 253.6). DDPG's seed 0 tests
-# at 147.3 ± 136.6, below the zoo's 230.2 ± 92.4: its median episode lands (222.6), 56 of
-# 100 do, and the rest crash or hover, down to -263.6. Its evaluations swing between
-# crashing and landing until the end of the budget, where TD3's stay above 150 from about
-# 180 000 steps on. One seed each is not a comparison of the algorithms: the zoo's own
-# single runs have TD3 below DDPG on this task. The other LunarLander seeds and
-# BipedalWalker's million-step runs are still to be made (`benchmarks/published_budgets.py`
-# resumes them from their checkpoints); until they are, this section cannot say whether TD3
-# beats DDPG at the zoo's budgets. The Pendulum runs ran two side by side, one thread each;
-# the LunarLander runs one at a time on two threads (DDPG's was stopped once and resumed
-# from its checkpoint; its time counts the work kept).
+# On LunarLander, with the zoo's settings at its 300 000 steps, every run so far learns to
+# land, which at this package's settings and half the budget only one DDPG seed of three
+# did (section 3). TD3's two seeds test at 225.1 ± 80.7 and 206.8 ± 83.7 over their 100
+# test episodes (mean of the seeds 215.9), level with the zoo's 207.5 ± 67.6, and land in
+# 80 and 77 of them (medians 253.6 and 234.6). DDPG's seed 0 tests at 147.3 ± 136.6, below
+# the zoo's 230.2 ± 92.4: its median episode lands (222.6), 56 of 100 do, and the rest
+# crash or hover, down to -263.6. Its evaluations swing widely until the end of the
+# budget. One DDPG seed against two TD3 seeds is not yet a comparison of the algorithms
+# (the zoo's own single runs have TD3 below DDPG on this task); what the runs do show is
+# that with the published settings and budget this package's TD3 reproduces the zoo's
+# figure. The other LunarLander seeds and BipedalWalker's million-step runs are still to
+# be made (`benchmarks/published_budgets.py` resumes them from their checkpoints). The
+# Pendulum runs ran two side by side, one thread each; the LunarLander runs one at a time
+# on two threads (DDPG's seed 0 and TD3's seed 1 were stopped once and resumed from their
+# checkpoints; their times count the work kept).
 #
 # ## References
 #
