@@ -40,6 +40,22 @@
 #   normalisation (`layer_norm=True`, exercise 3) normalises each sample on its own and
 #   has no such gap; OpenAI Baselines offered it as an option.
 #
+# The paper's other settings differ from the tutorial's too, and this notebook keeps the
+# tutorial's for all of them, so that each run differs from the default in one detail:
+#
+# | setting | DDPG paper (section 7) | tutorial, the package's default |
+# |---|---|---|
+# | actor learning rate (Adam) | $10^{-4}$ | $10^{-3}$ |
+# | critic learning rate (Adam) | $10^{-3}$ | $2 \cdot 10^{-3}$ |
+# | soft target update $\tau$ | $10^{-3}$ | $5 \cdot 10^{-3}$ |
+# | replay buffer | $10^{6}$ transitions | $10^{5}$ transitions |
+# | hidden layers' initial weights | $\mathcal{U}(-1/\sqrt{f}, 1/\sqrt{f})$, $f$ the layer's fan-in | Keras' Glorot uniform |
+# | exploration noise | Ornstein-Uhlenbeck, $\theta$ = [0.15](https://arxiv.org/abs/1509.02971), $\sigma$ = 0.2 | Gaussian, std 0.2 |
+# | where the critic takes the action | its second hidden layer | the same |
+#
+# (The same in both: 400 and 300 hidden units, minibatches of 64, the discount $\gamma$.) Notebook 07b
+# compares the exploration noises.
+#
 # The tutorial's defaults stay the package's defaults. This notebook measures what each
 # of the first two changes does, alone, on Pendulum and on a MuJoCo arm (MuJoCo: the physics
 # simulator behind gymnasium's robot tasks, here `Reacher-v5`).

@@ -78,3 +78,42 @@ def test_the_bias_at_replayed_states_starts_each_rollout_there():
     assert measured["returns"][0] == pytest.approx(total, rel=1e-4)
     with pytest.raises(ValueError, match="cannot start a rollout at a replayed state of LunarLander-v3"):
         replayed_states_bias(agent, "LunarLander-v3", observation)
+
+
+def test_rollouts_side_by_side_stop_where_each_episode_ends():
+    """Probing runs its rollouts in lockstep: one that ends early must stop adding rewards."""
+    agent = DDPGAgent(8, 2, 1.0, hidden_units=(16,), seed=0)
+    kwargs = {"continuous": True}
+    measured = estimate_and_return(agent, "LunarLander-v3", [3, 4, 5], horizon=1000, env_kwargs=kwargs)
+    env = gym.make("LunarLander-v3", max_episode_steps=1000, **kwargs)
+    lengths = []
+    for seed, expected in zip([3, 4, 5], measured["returns"]):
+        state, _ = env.reset(seed=seed)
+        total, t, done = 0.0, 0, False
+        while not done:
+            state, reward, terminated, truncated, _ = env.step(agent.get_action(state, add_noise=False))
+            total, t, done = total + 0.99**t * reward, t + 1, terminated or truncated
+        lengths.append(t)
+        assert expected == pytest.approx(total, rel=1e-4, abs=1e-3)
+    assert min(lengths) < 1000 and len(set(lengths)) > 1  # episodes of other lengths ran side by side
+
+
+def test_the_probe_measures_replayed_states_without_changing_the_run():
+    from ddpg_tf.td3 import TD3Agent
+
+    env = gym.make("Pendulum-v1")
+    histories, probes = [], []
+    for with_probe in (False, True):
+        agent = TD3Agent.from_env(env, hidden_units=(16,), seed=0, twin_critics=True, target_policy_noise=0.2)
+        callbacks = [BiasProbe(agent, "Pendulum-v1", every=2, seeds=[1], horizon=60, replayed=6, smoothed=True)]
+        histories.append(train(agent, env, 4, 40, 16, seed=0, verbose=False, callbacks=callbacks if with_probe else []))
+        probes += callbacks if with_probe else []
+    assert histories[0] == histories[1]
+    replayed = [record["replayed"] for record in probes[0].records]
+    assert [len(r["returns"]) for r in replayed] == [6, 6]
+    for r in replayed:
+        assert r["bias"] == pytest.approx(np.mean(r["estimates"]) - r["return"])
+        assert all(t <= q + 1e-6 for t, q in zip(r["estimates"], r["q1_estimates"]))  # the smaller twin
+        assert r["smoothing_gap"] == pytest.approx(r["return"] - r["smoothed_return"])
+    with pytest.raises(ValueError, match="replayed state of LunarLander-v3"):
+        BiasProbe(agent, "LunarLander-v3", every=1, replayed=4)

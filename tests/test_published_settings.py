@@ -190,3 +190,31 @@ def test_a_resumed_run_goes_on_as_the_uninterrupted_one(tmp_path):
     assert resumed["test_rewards"] == whole["test_rewards"]
     assert resumed["curve_steps"] == whole["curve_steps"] == [200, 400, 600]
     assert resumed["train_seconds"] > first["train_seconds"]
+
+
+@pytest.mark.parametrize("name", ["zoo-td3-Pendulum", "zoo-ddpg-Pendulum"])
+def test_the_final_bias_is_the_trained_agents(tmp_path, name):
+    """benchmarks/final_bias.py restores the run's last checkpoint: the twins' smaller estimate, not a fresh agent's."""
+    import sys
+    from pathlib import Path
+
+    from ddpg_tf.bias import estimate_and_return
+    from ddpg_tf.checkpoints import load_checkpoint
+    from ddpg_tf.presets import run_preset
+
+    sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "benchmarks"))
+    import final_bias
+
+    small = {"hidden_units": (8, 8), "learning_starts": 100, "jit_compile": False}
+    run_preset(name, 0, total_steps=400, test_episodes=1, checkpoint_dir=str(tmp_path), **small)
+    measured = final_bias.measure(name, 0, tmp_path, states=3, rollouts=2, horizon=60, **small)
+    env = preset(name).make_env()
+    trained, fresh = (preset(name).make_agent(env, seed=0, **small) for _ in range(2))
+    load_checkpoint(trained, tmp_path)
+    seeds = range(final_bias.START_SEEDS, final_bias.START_SEEDS + 3)
+    assert measured["target_estimates"] == estimate_and_return(trained, "Pendulum-v1", seeds, 60)["target_estimates"]
+    assert measured["target_estimates"] != estimate_and_return(fresh, "Pendulum-v1", seeds, 60)["target_estimates"]
+    assert measured["episodes_trained"] == 2
+    assert ("smoothing_gap" in measured) == name.startswith("zoo-td3")
+    with pytest.raises(FileNotFoundError, match="no checkpoint"):
+        final_bias.measure(name, 0, tmp_path / "none", **small)
