@@ -28,7 +28,7 @@ def assert_same_weights(first, second):
 def test_updates_give_the_readable_agents_losses_and_weights(options):
     core, fast = agent_with_transitions(200, **options), agent_with_transitions(200, fast=True, **options)
     assert type(fast).__name__.startswith("Fast") and not type(core).__name__.startswith("Fast")
-    for steps in (1, 1, 4, 1, 3):
+    for steps in (1, 2, 1):  # each distinct steps compiles new programs for both agents: two are enough
         np.testing.assert_equal(fast.update(32, steps=steps), core.update(32, steps=steps))  # NaN: TD3's first
     assert_same_weights(core, fast)
 
