@@ -97,27 +97,48 @@ from ddpg_tf.networks import build_actor, build_critic
 #
 # Read together: "move the action in the direction in which $Q$ rises, and move the
 # weights so that the action moves that way". This is the **deterministic policy
-# gradient** of Silver et al. (2014). Their theorem says that, for a deterministic
-# policy, the gradient of the expected return has exactly this form, averaged over
-# the states the policy itself visits and with the policy's true action values in
-# place of $Q_\phi$. No average over random actions is needed, only over states. DDPG
-# (Lillicrap et al. 2015) uses it with neural networks for both $\mu$ and $Q$. The
-# $\approx$ stands for its two substitutions: the critic's estimate for the true values,
-# and a minibatch of buffer states for the states the current policy visits.
+# gradient** of Silver et al. (2014). What their theorem says, and what DDPG changes:
+#
+# * **The exact statement.** For a deterministic policy $\mu_\theta$ with true action values
+#   $Q^{\mu}$, the gradient of the expected return $J(\theta)$ is
+#   $\mathbb{E}_{s \sim \rho^{\mu}}\big[\nabla_a Q^{\mu}(s, a)\big|_{a = \mu_\theta(s)} \nabla_\theta \mu_\theta(s)\big]$,
+#   where $\rho^{\mu}(s) = \sum_{t \ge 0} \gamma^t \Pr(s_t = s \mid \mu)$ is the **discounted
+#   state visitation** of the policy itself: states met late in an episode count for
+#   less. No average over random actions is needed, only over states.
+# * **Off-policy, a term is dropped.** DDPG's states come from the replay buffer, that is
+#   from older, noisy policies (a distribution $\rho^{\beta}$), and nobody discounts them by
+#   time. Silver et al.'s off-policy version averages over $\rho^{\beta}$ and drops the term
+#   in which $\theta$ changes $Q^{\mu_\theta}$ itself (following Degris et al. 2012, who show
+#   the remaining part still improves the policy): an approximation of the gradient of
+#   the return averaged over the buffer's states.
+# * **A learned critic.** $Q_\phi$ stands in for $Q^{\mu}$. Silver et al. prove the gradient
+#   stays exact only for a *compatible* critic (linear in features
+#   $\nabla_\theta \mu_\theta(s)\,(a - \mu_\theta(s))$, fitted so that its action gradient matches
+#   the true one). A neural network critic is not compatible, so DDPG (Lillicrap et al.
+#   2015) follows the critic's action gradient, right or wrong: notebook 10 measures how
+#   wrong the critic's values become.
+#
+# The $\approx$ in the formula stands for all of these: a minibatch of buffer states for the
+# policy's discounted visitation, and the critic's estimate for the true values.
 
 # %% [markdown]
 # ## The actor's loss is that chain rule
 #
 # The package's actor step is three lines of `DDPGAgent.train_step` in
-# `ddpg_tf/agent.py`, with the loss in a method of its own, `DDPGAgent.actor_loss`:
-#
-# ```python
-# with tf.GradientTape() as tape:
-#     actor_loss = self.actor_loss(batch.states)  # -mean Q(s, mu(s))
-# actor_vars = self.actor.trainable_variables
-# self.actor_optimizer.apply_gradients(zip(tape.gradient(actor_loss, actor_vars), actor_vars))
-# ```
-#
+# `ddpg_tf/agent.py`, with the loss in a method of its own, `DDPGAgent.actor_loss`.
+# Printed from the package itself, so that what you read here is what runs:
+
+# %%
+# NBVAL_CHECK_OUTPUT
+step_lines, first = inspect.getsourcelines(DDPGAgent.train_step)
+loss_line = next(i for i, line in enumerate(step_lines) if "actor_loss = self.actor_loss" in line)
+apply_line = next(i for i, line in enumerate(step_lines) if "actor_optimizer.apply_gradients" in line)
+for i in range(loss_line - 1, apply_line + 1):  # from the tape's `with` line to the optimizer's step
+    print(f"agent.py {first + i:4d} | {step_lines[i].rstrip()[8:]}")
+print()
+print(inspect.getsource(DDPGAgent.actor_loss).rstrip())
+
+# %% [markdown]
 # The minus sign turns the optimizer's descent into ascent on `J`. The gradient is
 # taken with respect to `actor_vars` only. TensorFlow still backpropagates *through*
 # the critic (that is how it gets $\nabla_a Q_\phi$), but the critic's weights $\phi$ are treated as
@@ -141,14 +162,15 @@ batch = agent.buffer.uniform_sample(N, rng=np.random.default_rng(0))  # a genera
 states = tf.constant(batch[0])
 actor_vars = agent.actor.trainable_variables
 print("states", tuple(states.shape), "| actor:", len(actor_vars), "variables,", agent.actor.count_params(), "weights")
+print(f"agent.gamma {agent.gamma}, agent.tau {agent.tau} (the notation table's values)")
 
 # %% [markdown]
-# **(a) What `GradientTape` gives** for the actor's loss, with respect to the actor's
-# variables:
+# **(a) What `GradientTape` gives** for the package's actor loss (`agent.actor_loss`, the
+# method `train_step` calls), with respect to the actor's variables:
 
 # %%
 with tf.GradientTape() as tape:
-    actor_loss = -tf.reduce_mean(agent.critic(states, agent.actor(states)))
+    actor_loss = agent.actor_loss(states)  # the package's own loss, as train_step computes it
 tape_gradient = tape.gradient(actor_loss, actor_vars)
 print(f"actor loss {float(actor_loss):.4f}")
 
@@ -274,13 +296,13 @@ print(f"{'':<28}" + "".join(f"{column:>16}" for column in rows))
 for name in rows["before"]:
     print(f"{name:<28}" + "".join(f"{row[name]:>16.3f}" for row in rows.values()))
 print(f"after 10 steps, Q rose for {np.mean(q_rise > 0):.0%} of the spread states (by {q_rise.min():.2f} to {q_rise.max():.2f})")
-print("largest change of any action:", float(tf.reduce_max(tf.abs(agent.actor(spread_states) - actions_before))))
 
 # %% [markdown]
 # The loss went down, and nothing got better. In this run (on this machine's CPU) one
 # step raised the mean $Q$ of the minibatch from -34.7 to -31.4, and ten steps to -10.4;
 # $Q$ rose for every one of the 1000 spread states. But the policy did not change at all
-# (the actions are bit for bit the same: the actor was not touched), and the critic's
+# (by construction: the optimizer held only the critic's variables, so the actor and its
+# actions stayed as they were), and the critic's
 # loss on its Bellman targets grew from 0.09 to about 635: it has become a far worse
 # estimate of the return. Minimising $-Q$ over the critic's weights $\phi$ fools the loss
 # instead of improving the policy.
@@ -356,6 +378,7 @@ print(f"actions moved by {float(tf.reduce_mean(moved)):.3f} on average (largest 
 # through which the behaviour policy could enter, and not even the stored action:
 
 # %%
+# NBVAL_CHECK_OUTPUT
 print("DDPGAgent.bellman_targets" + str(inspect.signature(DDPGAgent.bellman_targets)))
 source, first_line = inspect.getsourcelines(DDPGAgent.bellman_targets)
 module_file = DDPGAgent.__module__.replace(".", "/") + ".py"
@@ -368,7 +391,7 @@ for offset, line in enumerate(source):
 # noisy actor during training, and we label them twice, with two behaviour policies
 # $b$ that could have produced them: label A, "the current actor with wide Gaussian
 # noise, $b = \mathcal{N}(\mu(s), 0.5^2)$", and label B, "uniformly random torques in $[-2, 2]$".
-# For each label we compute what DDPG's critic regresses on, and the weight
+# For each label we compute the weight
 # $\pi(a \mid s) / b(a \mid s)$ that an on-policy method would need to use the transition
 # for improving the Gaussian policy $\pi(a \mid s) = \mathcal{N}(\mu(s), 0.2^2)$ (the current actor
 # with the agent's exploration noise). The densities are compared as logarithms,
@@ -386,18 +409,15 @@ log_behaviour = {
     "A: actor + N(0, 0.5^2) noise": log_gaussian(stored_actions, current_means, 0.5),
     "B: uniform in [-2, 2]": np.full(N, np.log(1 / 4.0)),
 }
-targets = {}
 for label, log_b in log_behaviour.items():
-    rewards, next_states, dones = batch[2], batch[3], batch[4]  # the same stored transitions, whatever the label
-    targets[label] = agent.bellman_targets(rewards, next_states, dones).numpy()
     ratio = np.exp(log_pi - log_b)
     print(f"{label:<29} on-policy weight pi/b: min {ratio.min():.2g}, median {np.median(ratio):.2g}, "
           f"max {ratio.max():.2g}; {np.sum(ratio < 0.01)} of {N} below 0.01")  # fmt: skip
-labels = list(targets)
-print("DDPG Bellman targets identical under both labels:", np.array_equal(targets[labels[0]], targets[labels[1]]))
 
 # %% [markdown]
-# The Bellman targets are the same, bit for bit: the label has nowhere to go. The
+# DDPG's side needs no computation: `bellman_targets(rewards, next_states, dones)` (the
+# signature printed above) takes neither the stored action nor anything about who chose
+# it, so both labels give the same targets by construction. The
 # weights an on-policy method would need differ from label to label, and they are
 # spread over many orders of magnitude, because the narrow Gaussian policy gives
 # almost no density to the stored torques far from its mean. Weights that uneven make the
@@ -430,14 +450,19 @@ print("DDPG Bellman targets identical under both labels:", np.array_equal(target
 #       actor, see below); the default Gaussian noise has nothing to reset;
 #    2. observe the first state: `env.reset` in `train`;
 #    3. for each step:
-#       1. act with $a = \mu_\theta(s) + \text{noise}$, clipped to the bounds:
-#          `agent.py` `DDPGAgent.get_action` (noise from `noise.py` `Exploration.add_to`);
+#       1. act with $a = \mu_\theta(s) + \text{noise}$: `agent.py` `DDPGAgent.get_action` (noise
+#          from `noise.py` `Exploration.add_to`). **A departure:** the action is then
+#          clipped to the bounds; Algorithm 1 has no clip (the environment would clip, or
+#          refuse, an action outside them), and the clipped action is the one stored;
 #       2. take the action and observe $r$, $s'$ and whether the episode
 #          terminated: `env.step` in `train`;
 #       3. store $(s, a, r, s', d)$ with $d$ = `terminated`: `replay_buffer.py` `ReplayBuffer.add`;
 #       4. draw a random minibatch of $N$ transitions: `replay_buffer.py`
 #          `ReplayBuffer.sample` (the update draws the batches of its steps at once with
-#          `ReplayBuffer.sample_batches`, in `agent.py` `DDPGAgent.update`);
+#          `ReplayBuffer.sample_batches`, in `agent.py` `DDPGAgent.update`). **A
+#          departure:** Algorithm 1 samples from the first step on; `update` does nothing
+#          until the buffer holds a full minibatch (`DDPGAgent.ready_to_learn`; with
+#          `learning_starts=n`, until it holds $n$ transitions, as rl-baselines3-zoo does);
 #       5. compute the targets $y_i = r_i + \gamma\,(1 - d_i)\,Q'(s'_i, \mu'(s'_i))$:
 #          `agent.py` `DDPGAgent.bellman_targets` (the paper's line has no
 #          $(1 - d_i)$; notebook 4 shows why it matters);
