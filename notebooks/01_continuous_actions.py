@@ -146,8 +146,12 @@ for joints in range(1, 8):
 # grid point.
 # Below, the course's `Critic` (the tutorial's 400-300 network) scores every action
 # of a grid with 7 bins per joint for one state, for 1 to `max_joints` joints, and
-# we record the time of that argmax and the memory of the grid of actions plus the
-# activations of the critic's two hidden layers (400 + 300 floats per action). For
+# we record the time of that argmax. Beside it, the memory such a search needs at
+# least, computed from the array sizes (not measured): the grid of actions, and per
+# action the 300 activations of the critic's second layer, where the action enters
+# (notebook 02), and its Q-value. The first layer's 400 activations depend only on the
+# state, so one copy would serve every action; the code below repeats the state per
+# action and computes them per action anyway, so it uses more than that. For
 # comparison, the actor answers the same question, "which action?", with a single
 # forward pass whatever the number of joints.
 #
@@ -183,7 +187,7 @@ for joints in range(1, max_joints + 1):
     repeats = 3 if len(grid) > 10_000 else 20
     argmax_s = time_call(lambda: score(grid_tensor), repeats)
     actor_s = time_call(act, 50)
-    memory_mb = (grid.nbytes + len(grid) * (400 + 300) * 4) / 1e6  # float32 activations
+    memory_mb = (grid.nbytes + len(grid) * (300 + 1) * 4) / 1e6  # float32: grid, 2nd-layer activations, Q
     rows.append((joints, len(grid), argmax_s, memory_mb, actor_s))
     print(f"{joints} joints: {len(grid):>7,} actions  argmax {argmax_s * 1e3:9.2f} ms  "
           f"memory {memory_mb:8.2f} MB  actor {actor_s * 1e3:.2f} ms")  # fmt: skip
@@ -195,32 +199,34 @@ ax_time.semilogy(joints_axis, [r[2] * 1e3 for r in rows], "o-", label=f"argmax o
 ax_time.semilogy(joints_axis, [r[4] * 1e3 for r in rows], "s-", label="actor: one forward pass")
 ax_time.set(title="Choosing one action", xlabel="Joints (action dimensions)", ylabel="Time per state (ms, log)")
 ax_time.legend()
-ax_mem.semilogy(joints_axis, [r[3] for r in rows], "o-", color="C3", label="grid + hidden activations")
-ax_mem.set(title="Memory of the argmax", xlabel="Joints (action dimensions)", ylabel="MB (log)")
+ax_mem.semilogy(joints_axis, [r[3] for r in rows], "o-", color="C3", label="grid + activations where the action enters")
+ax_mem.set(title="Memory the argmax needs (from the sizes)", xlabel="Joints (action dimensions)", ylabel="MB (log)")
 ax_mem.legend()
 fig.tight_layout()
 plt.show()
 
 # %% [markdown]
-# Where the grid is large enough for the arithmetic to dominate the fixed cost of a
-# call, each extra joint multiplies the time and the memory by about the number of
-# bins. Continuing the measured growth of the last step by one more joint:
+# Each extra joint multiplies the number of actions by the 7 bins, and so the computed
+# memory by 7 exactly. The time grows by less while the fixed cost of a call dominates,
+# and by about the number of bins or more once the arithmetic does. The factor of each
+# step, and the last one continued for one more joint:
 
 # %%
+for before, after in zip(rows, rows[1:]):
+    print(f"{before[0]} -> {after[0]} joints: time x{after[2] / before[2]:.1f}, memory x{after[3] / before[3]:.1f}")
 growth_time, growth_mem = rows[-1][2] / rows[-2][2], rows[-1][3] / rows[-2][3]
 print(f"last measured step ({rows[-2][0]} -> {rows[-1][0]} joints): time x{growth_time:.1f}, memory x{growth_mem:.1f}")
 print(f"extrapolated to {rows[-1][0] + 1} joints ({bins ** (rows[-1][0] + 1):,} actions): "
       f"~{rows[-1][2] * growth_time * 1e3:.0f} ms and ~{rows[-1][3] * growth_mem / 1e3:.1f} GB per state")  # fmt: skip
 
 # %% [markdown]
-# In this run (full mode, on a shared 2-core CPU machine while other jobs were
-# running, so the times are noisy and on the slow side) the argmax took 0.55 to
-# 1.4 ms for one to three joints, where the fixed cost of calling the network
-# dominates, and then grew by a factor of about 4 to 12 per joint: 6.0 ms with 4
-# joints, 50 ms with 5 and 575 ms with 6 joints (117,649 actions, about 330 MB of
-# grid and activations for a single state). The actor's one forward pass stayed
-# between 0.3 and 0.9 ms. One more joint would cost seconds and gigabytes per state,
-# and Q-learning needs such a maximum at every step *and* for every sample of every
+# In this run (full mode, alone on a 2-core AMD EPYC; timings vary from run to run, so read
+# them as orders of magnitude) the argmax took 0.89 to 2.53 ms for one to three joints, where
+# the fixed cost of calling the network dominates (x1.5 and x1.9 per joint), and then grew by
+# x4.1, x5.7 and x9.0 per joint: 10.27 ms with 4 joints, 58.50 ms with 5 and 526.81 ms with 6
+# (117,649 actions, and at least 144.47 MB for a single state). The actor's one forward pass
+# stayed between 0.57 and 0.70 ms. One more joint would cost seconds and about a gigabyte per
+# state, and Q-learning needs such a maximum at every step *and* for every sample of every
 # minibatch (the `max` over next actions in its Bellman target).
 #
 # Two terms in that last sentence. A **minibatch** is the small random set of stored

@@ -57,7 +57,6 @@
 
 # %%
 import ddpg_tf  # first: importing it hides TensorFlow's start-up log lines
-import json
 import time
 
 import gymnasium as gym
@@ -66,9 +65,9 @@ import numpy as np
 
 from ddpg_tf import DDPGAgent, make_agent, test_agent, train
 from ddpg_tf.bias import BiasProbe, estimate_and_return
-from ddpg_tf.course import budget, is_quick, run_dir
+from ddpg_tf.course import budget, is_quick
 
-print("quick mode" if is_quick() else "full mode", "- artifacts in", run_dir())
+print("quick mode" if is_quick() else "full mode")
 
 # %% [markdown]
 # ## 1. How to measure the bias
@@ -98,22 +97,51 @@ print("true returns:    ", np.round(probe["returns"], 1))
 print(f"bias (mean estimate - mean return): {probe['bias']:.1f}")
 
 # %% [markdown]
-# The untrained critic says about 0.1 at every start state, while the untrained policy
-# loses about 690 of discounted reward from them (-608 to -766): a bias of about +690.
-# That is not overestimation learned from anything, only a critic that has learned
-# nothing yet; every agent starts there. What matters is where the bias settles once the
-# critic has learned, and that is what the runs below follow.
+# The untrained critic says about 0 at every start state, while the untrained policy
+# loses several hundred of discounted reward from them: a large positive bias. That is not
+# overestimation learned from anything, only a critic that has learned nothing yet; every
+# agent starts there. What matters is where the bias settles once the critic has learned,
+# and that is what the runs below follow.
+#
+# ### The paper's measurement
+#
+# Fujimoto et al. measure the bias a little differently, and three of their choices matter
+# for TD3:
+#
+# - **The critic that the target uses.** TD3's Bellman target takes the smaller of its two
+#   critics' estimates, so the estimate to compare with the truth is
+#   $\min(Q_1, Q_2)(s, \mu(s))$. `estimate_and_return` reports it as `target_estimate`
+#   (and the bias against it as `target_bias`), beside critic 1's `estimate`; for DDPG both
+#   are the one critic.
+# - **States from the replay buffer, not only start states.** The states the critic learns
+#   from are the ones the policy visits; a pendulum hanging at rest is only where episodes
+#   begin. `replayed_states_bias` starts a rollout at each of a batch of replayed states
+#   (Pendulum's state can be set from its observation; Box2D's cannot, so notebook 11 uses
+#   start states).
+# - **Many rollouts.** The paper averages the true return over many episodes. Pendulum's
+#   dynamics are deterministic, so one noise-free rollout per state is exact; LunarLander's
+#   engines scatter at random, and there `rollouts=` averages several.
+#
+# One more effect is TD3's own. With **target smoothing**, the target's action is
+# $\mu'(s')$ plus clipped noise, so the critic learns the value of a *noisier* policy than
+# the one that acts. A noisier policy collects less, and part of any underestimate is
+# therefore built in. To separate it, the probe also rolls out that smoothed policy
+# (`smoothed=True`): `smoothed_return`, and `smoothing_gap` = noise-free return minus
+# smoothed return, the part of the underestimate smoothing makes by construction.
 
 # %% [markdown]
-# ## 2. Four agents, three seeds each
+# ## 2. Six agents, three seeds each
 #
-# From plain DDPG to TD3, one change at a time; everything else is the tutorial's
-# default. Each run trains for 100 episodes (20 000 steps, as in `benchmarks/`) with
-# 50 gradient steps every 50 environment steps (the same number of updates as the
-# tutorial's one per step, cheaper to run). Every 5 episodes `BiasProbe` measures the
-# bias from 5 fixed start states, and every 10 episodes `train(eval_every=10)` runs 5
-# noise-free evaluation episodes. At the end, 10 noise-free test episodes from start
-# states the run never saw.
+# From plain DDPG to TD3 one change at a time (DDPG, + clipped double-Q, + target
+# smoothing, + delayed updates = TD3), and each of the three changes **alone** on top of
+# DDPG (clipped double-Q alone is the first step of the chain). Everything else is the
+# tutorial's default. Each run trains for 100 episodes (20 000 steps, as in `benchmarks/`)
+# with 50 gradient steps every 50 environment steps (the same number of updates as the
+# tutorial's one per step, cheaper to run). Every 10 episodes `BiasProbe` measures the bias
+# from 5 fixed start states and from 50 states drawn from the replay buffer (for the
+# agents with smoothing, also the smoothed policy's return, 4 rollouts per start state),
+# and `train(eval_every=10)` runs 5 noise-free evaluation episodes. At the end, 10
+# noise-free test episodes from start states the run never saw.
 
 # %%
 VARIANTS = {
@@ -121,21 +149,26 @@ VARIANTS = {
     "+ clipped double-Q": {"twin_critics": True},
     "+ target smoothing": {"twin_critics": True, "target_policy_noise": 0.2},
     "+ delayed updates (TD3)": {"twin_critics": True, "target_policy_noise": 0.2, "policy_delay": 2},
+    "smoothing alone": {"target_policy_noise": 0.2},
+    "delay alone": {"policy_delay": 2},
 }
+CHAIN = list(VARIANTS)[:4]  # the cumulative path from DDPG to TD3
+ALONE = ["+ clipped double-Q", "smoothing alone", "delay alone"]  # each change alone on DDPG
 SEEDS = budget([0, 1, 2], [0])
 EPISODES = budget(100, 4)
-SETTINGS = {"episodes": EPISODES, "seeds": SEEDS, "update_every": 50, "probe_every": budget(5, 2),
+SETTINGS = {"episodes": EPISODES, "update_every": 50, "probe_every": budget(10, 2),
             "probe_seeds": list(range(60_000, 60_000 + budget(5, 2))), "probe_horizon": budget(1000, 50),
-            "eval_every": budget(10, 2), "eval_episodes": budget(5, 1), "test_episodes": budget(10, 2),
-            "variants": VARIANTS}
-RESULTS_PATH = run_dir() / "td3_pendulum.json"
+            "replayed": budget(50, 4), "rollouts": budget(4, 2), "eval_every": budget(10, 2),
+            "eval_episodes": budget(5, 1), "test_episodes": budget(10, 2)}
 
 
 def run_variant(name, seed):
     env = gym.make("Pendulum-v1")
     agent = make_agent(env, fast=True, seed=seed, **VARIANTS[name])
+    smoothed = agent.config.target_policy_noise > 0
     probe = BiasProbe(agent, "Pendulum-v1", every=SETTINGS["probe_every"], seeds=SETTINGS["probe_seeds"],
-                      horizon=SETTINGS["probe_horizon"])
+                      horizon=SETTINGS["probe_horizon"], replayed=SETTINGS["replayed"],
+                      rollouts=SETTINGS["rollouts"] if smoothed else 1, smoothed=smoothed)
     start = time.perf_counter()
     history = train(agent, env, EPISODES, seed=seed, update_every=SETTINGS["update_every"], verbose=False,
                     eval_every=SETTINGS["eval_every"], eval_episodes=SETTINGS["eval_episodes"], callbacks=[probe])
@@ -145,167 +178,233 @@ def run_variant(name, seed):
             "test": tests, "seconds": seconds}
 
 
-def report(name, seed, run):
-    print(f"{name:24s} seed {seed}: test mean {np.mean(run['test']):7.1f}, "
-          f"final bias {run['probes'][-1]['bias']:+7.1f}, {run['seconds']:.0f} s", flush=True)
-
-
-def load_or_train():
-    if RESULTS_PATH.is_file() and not is_quick():
-        saved = json.loads(RESULTS_PATH.read_text())
-        if saved["settings"] == json.loads(json.dumps(SETTINGS)):
-            print(f"reusing {RESULTS_PATH}: same settings, trained in {saved['total_seconds']:.0f} s")
-            for name in VARIANTS:
-                for seed in SEEDS:
-                    report(name, seed, saved["runs"][name][str(seed)])
-            return saved
-    results = {"settings": SETTINGS, "runs": {name: {} for name in VARIANTS}}
-    start = time.perf_counter()
-    for name in VARIANTS:
-        for seed in SEEDS:
-            run = results["runs"][name][str(seed)] = run_variant(name, seed)
-            report(name, seed, run)
-    results["total_seconds"] = time.perf_counter() - start
-    RESULTS_PATH.parent.mkdir(parents=True, exist_ok=True)
-    RESULTS_PATH.write_text(json.dumps(results))
-    print(f"all {len(VARIANTS) * len(SEEDS)} runs: {results['total_seconds']:.0f} s")
-    return results
-
-
-results = load_or_train()
-runs = results["runs"]
+runs = {name: {} for name in VARIANTS}
+start = time.perf_counter()
+for name in VARIANTS:
+    for seed in SEEDS:
+        run = runs[name][seed] = run_variant(name, seed)
+        print(f"{name:24s} seed {seed}: test mean {np.mean(run['test']):7.1f}, "
+              f"final bias (replayed states) {run['probes'][-1]['replayed']['bias']:+7.1f}, {run['seconds']:.0f} s",
+              flush=True)
+print(f"all {len(VARIANTS) * len(SEEDS)} runs: {time.perf_counter() - start:.0f} s "
+      "(training, evaluations and probes together)")
 
 # %% [markdown]
-# ## 3. Estimate against truth
+# ## 3. Estimate against truth, at replayed states
 #
-# Each panel is one variant: the critic's mean estimate at the 5 start states (solid)
-# and the true discounted return of the noise-free policy from the same states
-# (dashed), mean over seeds with the range of the seeds shaded.
+# Each panel is one agent: at 50 states drawn from its replay buffer, the estimate of the
+# critic its target uses (solid), critic 1's where there are two (dotted), and the true
+# discounted return of the noise-free policy from the same states (dashed); for the agents
+# with smoothing, also the smoothed policy's return (dash-dot). Mean over seeds, the range
+# of the seeds shaded for the estimate and the true return.
 
 # %%
-def series(name, key):
-    per_seed = [[record[key] for record in runs[name][str(seed)]["probes"]] for seed in SEEDS]
-    steps = [record["steps"] for record in runs[name][str(SEEDS[0])]["probes"]]
+def series(name, key, where="replayed"):
+    """One field of every probe, a row per seed, at replayed states or at the start states."""
+    def field(record):
+        return (record["replayed"] if where == "replayed" else record)[key]
+
+    per_seed = [[field(record) for record in runs[name][seed]["probes"]] for seed in SEEDS]
+    steps = [record["steps"] for record in runs[name][SEEDS[0]]["probes"]]
     return np.array(steps) / 1000, np.array(per_seed)
 
 
-figure, axes = plt.subplots(1, len(VARIANTS), figsize=(4.2 * len(VARIANTS), 3.6), sharey=True)
-for ax, name in zip(axes, VARIANTS):
-    for key, style, label in (("estimate", "-", "critic's estimate"), ("return", "--", "true return")):
-        steps, values = series(name, key)
-        ax.plot(steps, values.mean(axis=0), style, label=label)
-        ax.fill_between(steps, values.min(axis=0), values.max(axis=0), alpha=0.2)
+ESTIMATE = {"replayed": "estimates", "start": "target_estimates"}  # the target's critic, one value per state
+Q1 = {"replayed": "q1_estimates", "start": "estimates"}
+
+
+def mean_field(name, key, where="replayed"):
+    """A per-state field averaged over the states of each probe, a row per seed."""
+    steps, values = series(name, key, where)
+    return steps, np.array([[np.mean(v) for v in row] for row in values])
+
+
+figure, axes = plt.subplots(2, 3, figsize=(13, 7), sharey=True)
+for ax, name in zip(axes.flat, VARIANTS):
+    curves = [(ESTIMATE["replayed"], "-", "estimate (critic of the target)"), ("returns", "--", "true return")]
+    if VARIANTS[name].get("twin_critics"):
+        curves.append((Q1["replayed"], ":", "critic 1's estimate"))
+    if "smoothed_returns" in runs[name][SEEDS[0]]["probes"][0]["replayed"]:
+        curves.append(("smoothed_returns", "-.", "smoothed policy's return"))
+    for key, style, label in curves:
+        steps, values = mean_field(name, key)
+        line, = ax.plot(steps, values.mean(axis=0), style, label=label)
+        if style in ("-", "--"):
+            ax.fill_between(steps, values.min(axis=0), values.max(axis=0), alpha=0.2, color=line.get_color())
     ax.set_title(name, fontsize=10)
-    ax.set_xlabel("environment steps (thousands)")
     ax.grid(alpha=0.3)
-axes[0].set_ylabel("discounted return from the start states")
-axes[0].legend(fontsize=8)
-figure.suptitle(f"Pendulum-v1: Q(s0, mu(s0)) against the policy's real return, {len(SEEDS)} seeds", fontsize=11)
+    ax.legend(fontsize=7)
+for ax in axes[1]:
+    ax.set_xlabel("environment steps (thousands)")
+for ax in axes[:, 0]:
+    ax.set_ylabel("discounted return from replayed states")
+figure.suptitle(f"Pendulum-v1: the critic's estimate against the policy's real return, "
+                f"mean (range shaded) over {len(SEEDS)} seeds", fontsize=11)
 figure.tight_layout()
 plt.show()
 
 # %% [markdown]
-# The bias itself, estimate minus truth, all four variants on one axis. The first few
-# thousand steps are the untrained critic catching up (the +690 above); the right panel
-# zooms in on the second half of training, where the critics move more slowly (none has
-# stopped moving).
+# ## 4. The bias, all six agents on one axis
+#
+# Estimate (the target's critic) minus true return. The cumulative path from DDPG to TD3 in
+# solid lines, each change alone on DDPG dashed (clipped double-Q alone is both). The
+# first panel is the whole run at replayed states; the untrained critics' large start
+# bias takes most of its height, so the other two zoom in on the second half of training,
+# at replayed states and at the 5 start states.
 
 # %%
-figure, (whole, late) = plt.subplots(1, 2, figsize=(12, 4))
-for name in VARIANTS:
-    steps, estimates = series(name, "estimate")
-    _, returns = series(name, "return")
-    bias = estimates - returns
-    for ax in (whole, late):
-        ax.plot(steps, bias.mean(axis=0), label=name)
-        ax.fill_between(steps, bias.min(axis=0), bias.max(axis=0), alpha=0.15)
-half = steps.max() / 2
-late.set_xlim(half, steps.max())
-late_bias = [(series(n, "estimate")[1] - series(n, "return")[1])[:, steps >= half] for n in VARIANTS]
-late.set_ylim(min(b.min() for b in late_bias) - 5, max(b.max() for b in late_bias) + 5)
-for ax, title in ((whole, "whole run"), (late, "second half, zoomed")):
+COLOURS = dict(zip(VARIANTS, plt.cm.tab10.colors))
+STYLES = {name: "-" if name in CHAIN else "--" for name in VARIANTS}
+
+
+def bias(name, where):
+    steps, estimates = mean_field(name, ESTIMATE[where], where)
+    _, returns = mean_field(name, "returns", where)
+    return steps, estimates - returns
+
+
+figure, axes = plt.subplots(1, 3, figsize=(15, 4.2))
+for ax, where, zoom in zip(axes, ("replayed", "replayed", "start"), (False, True, True)):
+    late_values = []
+    for name in VARIANTS:
+        steps, values = bias(name, where)
+        ax.plot(steps, values.mean(axis=0), STYLES[name], color=COLOURS[name], label=name)
+        late_values.append(values.mean(axis=0)[steps >= steps.max() / 2])
+    if zoom:
+        ax.set_xlim(steps.max() / 2, steps.max())
+        low, high = min(v.min() for v in late_values), max(v.max() for v in late_values)
+        ax.set_ylim(low - 5, high + 5)
     ax.axhline(0, color="black", linewidth=0.8)
     ax.set_xlabel("environment steps (thousands)")
     ax.set_ylabel("bias: estimate - true return")
-    ax.set_title(title, fontsize=10)
+    ax.set_title(f"{'replayed states' if where == 'replayed' else 'start states'}, "
+                 f"{'second half, zoomed' if zoom else 'whole run'}", fontsize=10)
     ax.grid(alpha=0.3)
-whole.legend(fontsize=8)
-figure.suptitle(f"Critic bias during training on Pendulum-v1 (mean and range over {len(SEEDS)} seeds)", fontsize=11)
+axes[0].legend(fontsize=8)
+figure.suptitle(f"Critic bias during training on Pendulum-v1 (mean over {len(SEEDS)} seeds)", fontsize=11)
 figure.tight_layout()
 plt.show()
 
 # %% [markdown]
-# ## 4. What each agent scores
-#
-# The noise-free evaluation returns during training (`train(eval_every=10)`), and the
-# final table: bias in the last measurement, its mean over the second half of training,
-# and the 10 test episodes.
+# The numbers behind the plot, per agent: the bias at the last probe and averaged over the
+# probes of the second half of training, at replayed states (against the target's critic,
+# and against critic 1) and at start states; each the mean over the seeds, with the seeds'
+# own values after it.
 
 # %%
-figure, ax = plt.subplots(figsize=(7.5, 4))
+def late_mean(values, steps):
+    return values[:, steps >= steps.max() / 2].mean(axis=1)
+
+
+def q1_bias(name, where):
+    steps, estimates = mean_field(name, Q1[where], where)
+    return steps, estimates - mean_field(name, "returns", where)[1]
+
+
+print(f"{'agent':24s} | {'replayed: final':>15s} | {'2nd half':>8s} | {'critic 1, 2nd half':>18s} | "
+      f"{'start: final':>12s} | {'2nd half':>8s} | replayed final, per seed")
 for name in VARIANTS:
-    per_seed = np.array([[r["mean"] for r in runs[name][str(seed)]["evaluations"]] for seed in SEEDS])
-    at = [r["steps"] / 1000 for r in runs[name][str(SEEDS[0])]["evaluations"]]
-    ax.plot(at, per_seed.mean(axis=0), "o-", markersize=3, label=name)
-    ax.fill_between(at, per_seed.min(axis=0), per_seed.max(axis=0), alpha=0.15)
+    steps, replayed = bias(name, "replayed")
+    _, start_states = bias(name, "start")
+    _, first_critic = q1_bias(name, "replayed")
+    print(f"{name:24s} | {replayed[:, -1].mean():+15.1f} | {late_mean(replayed, steps).mean():+8.1f} | "
+          f"{late_mean(first_critic, steps).mean():+18.1f} | {start_states[:, -1].mean():+12.1f} | "
+          f"{late_mean(start_states, steps).mean():+8.1f} | {', '.join(f'{v:+.1f}' for v in replayed[:, -1])}")
+
+# %% [markdown]
+# ## 5. How much of the underestimate smoothing builds in
+#
+# For the three agents with target smoothing: the true return of the noise-free policy,
+# the return of the smoothed policy whose value the target teaches, and their gap; the bias
+# measured against the noise-free policy (as above) and against the smoothed one. Second
+# half of training, means over probes and seeds, at replayed states and at start states.
+
+# %%
+print(f"{'agent':24s} | states   | true return | smoothed return |   gap |   bias | bias against the smoothed policy")
+for name in [n for n in VARIANTS if VARIANTS[n].get("target_policy_noise")]:
+    for where in ("replayed", "start"):
+        steps, returns = mean_field(name, "returns", where)
+        _, smoothed = mean_field(name, "smoothed_returns", where)
+        _, estimates = mean_field(name, ESTIMATE[where], where)
+        true, noisy, est = (late_mean(v, steps).mean() for v in (returns, smoothed, estimates))
+        print(f"{name:24s} | {where:8s} | {true:11.1f} | {noisy:15.1f} | {true - noisy:5.1f} | {est - true:+6.1f} | "
+              f"{est - noisy:+.1f}")
+
+# %% [markdown]
+# ## 6. What each agent scores
+#
+# The noise-free evaluation returns during training (`train(eval_every=10)`), and the 10
+# test episodes at the end.
+
+# %%
+figure, ax = plt.subplots(figsize=(8, 4.2))
+for name in VARIANTS:
+    per_seed = np.array([[r["mean"] for r in runs[name][seed]["evaluations"]] for seed in SEEDS])
+    at = [r["steps"] / 1000 for r in runs[name][SEEDS[0]]["evaluations"]]
+    ax.plot(at, per_seed.mean(axis=0), STYLES[name], marker="o", markersize=3, color=COLOURS[name], label=name)
 ax.set_xlabel("environment steps (thousands)")
 ax.set_ylabel("noise-free evaluation return")
-ax.set_title(f"Evaluation returns on Pendulum-v1 (mean and range over {len(SEEDS)} seeds)")
+ax.set_title(f"Evaluation returns on Pendulum-v1 (mean over {len(SEEDS)} seeds)")
 ax.legend(fontsize=8)
 ax.grid(alpha=0.3)
 figure.tight_layout()
 plt.show()
 
 # %%
-print(f"{'variant':24s} | final bias | mean bias, 2nd half | test return (mean of seeds) | per seed | s per run")
+print(f"{'agent':24s} | test return: mean of the seeds' means ± sample std over seeds | per seed | s per run")
 for name in VARIANTS:
-    finals = [runs[name][str(s)]["probes"][-1]["bias"] for s in SEEDS]
-    halves = [np.mean([r["bias"] for r in runs[name][str(s)]["probes"][len(runs[name][str(s)]["probes"]) // 2:]])
-              for s in SEEDS]
-    tests = [np.mean(runs[name][str(s)]["test"]) for s in SEEDS]
-    seconds = np.mean([runs[name][str(s)]["seconds"] for s in SEEDS])
-    print(f"{name:24s} | {np.mean(finals):+10.1f} | {np.mean(halves):+19.1f} | "
-          f"{np.mean(tests):8.1f} ± {np.std(tests):5.1f}{'':13s}| "
-          f"{', '.join(f'{t:.0f}' for t in tests)} | {seconds:.0f}")
+    tests = [np.mean(runs[name][seed]["test"]) for seed in SEEDS]
+    spread = f"{np.std(tests, ddof=1):5.1f}" if len(tests) > 1 else "  one seed"
+    seconds = [runs[name][seed]["seconds"] for seed in SEEDS]
+    print(f"{name:24s} | {np.mean(tests):8.1f} ± {spread}{'':41s} | "
+          f"{', '.join(f'{t:.1f}' for t in tests)} | {min(seconds):.0f}-{max(seconds):.0f}")
 
 # %% [markdown]
-# ## 5. What the runs show
+# ## 7. What the runs show
 #
-# From the full run above (3 seeds per variant, 100 episodes each; the runs took 61-90 s
-# each, bias probes and evaluations included, measured while other work shared the two
-# cores, so the times say little about the variants' cost):
+# From the full run above (3 seeds per agent, 100 episodes each, on this machine's CPU; each
+# run took 77 to 156 s alone on the machine, evaluations and probes included: the agents with
+# smoothing roll out their smoothed policy too, and take longer for it). "Second half" is the
+# mean over the probes of the second half of training; the numbers are means over the three
+# seeds.
 #
-# - **DDPG overestimates, and the overestimation grows.** Every critic starts far above
-#   the truth (the untrained +690) and comes down as the policy learns to swing up; DDPG's
-#   by about 5 000-7 500 steps (TD3's more slowly, below). DDPG's critic then crosses the
-#   truth and keeps climbing above it: its bias is about +2 at 10 000 steps and +23.1 at the end (mean of the seeds'
-#   final measurements +16.8, +31.0, +21.4; +15.5 averaged over the second half). Against
-#   a true discounted return of about -100 from these start states, that is a critic
-#   about a fifth too optimistic about its own policy.
-# - **Clipped double-Q removes it.** With the smaller of two target estimates, the final
-#   bias is +1.4 (per seed -5.7, +7.4, +2.5; +1.9 over the second half). The one spike,
-#   near 17 000 steps, is a single seed whose true return dipped for a moment (the dashed
-#   line in its panel) while its estimate did not.
-# - **Target smoothing and the delay push the bias below zero.** With smoothing the
-#   critic underrates its policy by about 12-15 (final -12.2, second half -15.1); with the
-#   delay as well (TD3) the final bias is -17.0, though only -2.6 averaged over the second
-#   half: its underestimate is largest at the end. TD3's critic also comes down more slowly
-#   (it is still about +28 at 10 000 steps), because its actor and targets move half as
-#   often: its evaluation returns lag behind the others' for the first 10 000 steps
-#   (-1410 at 2 000 steps against -610 to -970 for the others).
-# - **On Pendulum the returns barely differ.** The final test returns are -139.7 ± 10.6
-#   (DDPG), -132.7 ± 16.4, -127.2 ± 11.7 and -127.7 ± 14.8 (TD3): all three TD3 stages
-#   score a little better than DDPG, but by less than the spread of three seeds. Pendulum
-#   is easy enough that a critic 20 % too optimistic still leads to a good policy. The
-#   TD3 paper measured the bias on MuJoCo tasks (Hopper and Walker2d), where DDPG's
-#   estimate rose well above the truth, and found TD3 ahead of DDPG there; notebook 11
-#   makes the same measurement on LunarLander and compares DDPG with TD3 on LunarLander
-#   and BipedalWalker.
+# - **DDPG overestimates.** At replayed states its critic ends +11.5 above the true return of
+#   its own policy (+9.0 over the second half; seeds +5.9, +10.4, +18.1), and at the start
+#   states +21.9 (+14.9). Every critic starts far above the truth (the untrained bias above)
+#   and comes down as the policy learns to swing up; DDPG's then stays above it.
+# - **Clipped double-Q alone removes it**: +0.1 at the end at replayed states, -1.0 over the
+#   second half (-9.0 at start states). Taking the smaller twin at measurement time matters
+#   little: critic 1's own bias is within about half a point of the target critic's (-0.5
+#   against -1.0). What removes the overestimate is training both critics on the smaller
+#   twin's targets.
+# - **Smoothing alone halves it** (+4.6 over the second half, against DDPG's +9.0), and
+#   **the delay alone does not reduce it**: +18.0, twice DDPG's. Delaying the actor slows
+#   learning (the evaluation curve above); one reading is that its critic keeps overrating
+#   a policy that improves more slowly.
+# - **With double-Q and smoothing the bias turns negative** (-5.0 at replayed states, -18.7
+#   at start states over the second half), and part of that is built in: the smoothed
+#   policy's return is 2.3 below the noise-free policy's at replayed states and 5.7 at start
+#   states (section 5), so against the policy the target actually teaches, the bias is -2.8
+#   and -13.1. With the delay as well (TD3) the bias is still moving at the end of the budget:
+#   at start states it falls through the whole second half (the right panel of section 4),
+#   from well above zero to -20.4 at the end (second-half mean -1.4); at replayed states it is
+#   +6.3 over the second half and -1.0 at the end.
+# - **Start states and replayed states disagree in size.** A hanging pendulum (the start
+#   states, true return about -104) is where the critics err most; the replayed states are
+#   mostly upright (true returns -31.6 to -55.2 for the smoothed agents). The paper's measure,
+#   at replayed states, gives the smaller biases.
+# - **On Pendulum the returns barely differ.** The test returns' means lie between -134.9
+#   (delay alone) and -124.6 (smoothing alone), the spreads over seeds 3.7 to 17.7: no agent
+#   differs from DDPG (-132.4 ± 17.7) by more than the spread of three seeds. Pendulum is easy
+#   enough that a critic a few points too optimistic still leads to a good policy. The TD3
+#   paper measured the bias on MuJoCo tasks, where DDPG's estimate rose far above the truth;
+#   notebook 11 measures it on LunarLander and compares DDPG with TD3 on LunarLander and
+#   BipedalWalker.
 #
-# The DDPG row is the same run as the Pendulum DDPG row of the
+# These runs were made on the 2-core AMD EPYC; the Pendulum rows of the
 # [table across environments](../benchmarks/README.md#across-environments-five-tasks-three-seeds-each)
-# (same settings and seeds): its test returns, -127.3, -153.2 and -138.5, match that table to
-# the digit.
+# were made on another CPU, so the same seeds give other digits there (README, "Which digits
+# you will see").
 #
 # ## References
 #

@@ -15,11 +15,13 @@
 # %% [markdown]
 # # 11 · DDPG against TD3 on harder tasks
 #
-# Notebook 10 measured the critic's bias on Pendulum: DDPG's critic ended about
-# [+23.1](10_td3_overestimation.ipynb) above the true discounted return of its own policy, TD3's
-# changes turned that into a smaller underestimate (final bias
-# [-17.0](10_td3_overestimation.ipynb), [-2.6](10_td3_overestimation.ipynb) averaged over the
-# second half), and the test returns hardly moved, because Pendulum is easy. This notebook
+# Notebook 10 measured the critic's bias on Pendulum: DDPG's critic ended
+# [+11.5](10_td3_overestimation.ipynb) above the true discounted return of its own policy at
+# states from its replay buffer ([+21.9](10_td3_overestimation.ipynb) at the start states);
+# clipped double-Q removed that, and with all three of TD3's changes the bias was still moving
+# at the end of the budget (final [-20.4](10_td3_overestimation.ipynb) at the start states,
+# [+6.3](10_td3_overestimation.ipynb) averaged over the second half at replayed states). The
+# test returns hardly moved, because Pendulum is easy. This notebook
 # asks the same two questions where the task is harder:
 #
 # 1. **How large is DDPG's bias on LunarLander** (the continuous version, `continuous=True`),
@@ -364,9 +366,9 @@ for env_id in ("Pendulum-v1", "LunarLander-v3", "BipedalWalker-v3"):
 # - **The bias is real and large on LunarLander.** DDPG's critic ends +51 to +69 above the
 #   true discounted return of its own noise-free policy, 2.39 to 3.14 times that return, and
 #   was up to +100 to +220 above it in the middle of training. TD3's critic ends within -12
-#   to +8 of the truth. On Pendulum (notebook 10) the same measurement gave
-#   [+23.1](10_td3_overestimation.ipynb) for DDPG, about a fifth of the value, and TD3's
-#   changes overshot into an underestimate there (final [-17.0](10_td3_overestimation.ipynb)).
+#   to +8 of the truth. On Pendulum (notebook 10) the same start-state measurement gave
+#   [+21.9](10_td3_overestimation.ipynb) for DDPG, about a fifth of the value, and TD3's
+#   changes overshot into an underestimate there (final [-20.4](10_td3_overestimation.ipynb)).
 # - **Removing the bias did not buy better returns at these budgets.** TD3 tests at
 #   -127.7 ± 14.8 on Pendulum (DDPG -139.7 ± 10.6, within the seed spread), -7.1 ± 46.6 on
 #   LunarLander (DDPG 116.0 ± 103.4, better on each of the three seeds) and -152.0 ± 21.3 on
@@ -397,23 +399,27 @@ PUBLISHED = Path("..") / "benchmarks" / "results" / "published"
 published = [json.loads(path.read_text()) for path in sorted(PUBLISHED.glob("*.json"))]
 names = sorted({run["preset"] for run in published}, key=lambda name: (name.split("-", 2)[2], name))
 print(f"{len(published)} finished runs")
-print(f"{'preset':32s} | {'steps':>9s} | per seed: test mean ± std over 100 episodes {'':20s} | mean of seeds | zoo "
-      "(one agent) | minutes per run")
+print(f"{'preset':32s} | {'steps':>9s} | per seed: test mean ± std over 100 episodes {'':41s} | seeds: mean ± "
+      "sample std of their means | zoo (one agent) | minutes per run")
 for name in names:
     mine = sorted((run for run in published if run["preset"] == name), key=lambda run: run["seed"])
     each = "; ".join(f"seed {r['seed']}: {np.mean(r['test_rewards']):6.1f} ± {np.std(r['test_rewards']):5.1f}"
                      for r in mine)
     zoo = preset(name).published
     minutes = ", ".join(f"{r['train_seconds'] / 60:.1f}" for r in mine)
-    print(f"{name:32s} | {mine[0]['train_settings']['max_total_steps']:9,d} | {each:66s} | "
-          f"{np.mean([np.mean(r['test_rewards']) for r in mine]):13.1f} | {zoo.mean:7.1f} ± {zoo.std:5.1f} | {minutes}")
+    means = [np.mean(r["test_rewards"]) for r in mine]
+    over_seeds = f"{np.mean(means):6.1f} ± {np.std(means, ddof=1):4.1f}" if len(means) > 1 else "one seed"
+    print(f"{name:32s} | {mine[0]['train_settings']['max_total_steps']:9,d} | {each:87s} | "
+          f"{over_seeds:36s} | {zoo.mean:7.1f} ± {zoo.std:5.1f} | {minutes}")
 print("threads per run:", sorted({(run["preset"], run["machine"]["threads"]) for run in published}))
 print("\nLunarLander test episodes per seed: median, and how many of 100 scored 200 or more (a landing)")
 for run in published:
     if "LunarLander" in run["preset"]:
         tests = np.array(run["test_rewards"])
+        late = [e["mean"] for e in run["evaluations"] if e["steps"] >= run["train_settings"]["max_total_steps"] - 100_000]
         print(f"  {run['preset']} seed {run['seed']}: median {np.median(tests):6.1f}, {int((tests >= 200).sum())} of "
-              f"{len(tests)} at 200 or more, lowest {tests.min():6.1f}")
+              f"{len(tests)} at 200 or more, lowest {tests.min():6.1f}; evaluations over the last 100 000 steps "
+              f"{min(late):5.1f} to {max(late):5.1f}")
 
 # %%
 tasks = sorted({name.split("-", 2)[2] for name in names})
@@ -442,21 +448,63 @@ plt.show()
 # the zoo's figure, not a spread over seeds: the seeds' means lie within a few points of
 # each other.
 #
-# On LunarLander, with the zoo's settings at its 300 000 steps, every run so far learns to
-# land, which at this package's settings and half the budget only one DDPG seed of three
-# did (section 3). TD3's two seeds test at 225.1 ± 80.7 and 206.8 ± 83.7 over their 100
-# test episodes (mean of the seeds 215.9), level with the zoo's 207.5 ± 67.6, and land in
-# 80 and 77 of them (medians 253.6 and 234.6). DDPG's seed 0 tests at 147.3 ± 136.6, below
-# the zoo's 230.2 ± 92.4: its median episode lands (222.6), 56 of 100 do, and the rest
-# crash or hover, down to -263.6. Its evaluations swing widely until the end of the
-# budget. One DDPG seed against two TD3 seeds is not yet a comparison of the algorithms
-# (the zoo's own single runs have TD3 below DDPG on this task); what the runs do show is
-# that with the published settings and budget this package's TD3 reproduces the zoo's
-# figure. The other LunarLander seeds and BipedalWalker's million-step runs are still to
-# be made (`benchmarks/published_budgets.py` resumes them from their checkpoints). The
-# Pendulum runs ran two side by side, one thread each; the LunarLander runs one at a time
-# on two threads (DDPG's seed 0 and TD3's seed 1 were stopped once and resumed from their
+# On LunarLander, with the zoo's settings at its 300 000 steps, every run learns to land,
+# which at this package's settings and half the budget only one DDPG seed of three did
+# (section 3). TD3's three seeds test at 225.1 ± 80.7, 206.8 ± 83.7 and 165.8 ± 131.2 over
+# their 100 test episodes, 199.2 ± 30.4 over the seeds (mean ± sample std of the three
+# means), level with the zoo's 207.5 ± 67.6; they land in 80, 77 and 61 of 100. DDPG's test
+# at 147.3 ± 136.6, 186.4 ± 132.4 and 104.5 ± 169.0, 146.1 ± 41.0 over the seeds, below the
+# zoo's 230.2 ± 92.4; they land in 56, 73 and 46 of 100, with medians (222.6, 249.9, 184.9)
+# far above their means: the typical episode lands, and crashes and hovering (down to
+# -329.1) pull the mean down. So at the zoo's budget TD3 is ahead of DDPG by about 53 on the
+# seeds' means, more than either spread over seeds; but three seeds are few, their ranges
+# overlap (TD3's worst seed, 165.8, below DDPG's best, 186.4), and every run's evaluations
+# still swing widely in its last 100 000 steps (from 5.1 to 270.7), so a test at another
+# point of training could rank single seeds differently. The zoo's own single runs put TD3
+# below DDPG here; our TD3 matches the zoo's figure and our DDPG falls short of it, for
+# reasons these runs do not isolate (what differs from Stable-Baselines3 is listed in
+# `benchmarks/README.md`). BipedalWalker's million-step runs are still to be made
+# (`benchmarks/published_budgets.py` resumes them from their checkpoints). The Pendulum
+# runs ran two side by side, one thread each; the LunarLander runs one at a time on two
+# threads (DDPG's seed 0 and TD3's seed 1 were stopped once and resumed from their
 # checkpoints; their times count the work kept).
+#
+# ## 6. The trained agents' bias, measured as the TD3 paper does
+#
+# Sections 1 and 4 probed critic 1 from 5 start states with one rollout each. For the
+# runs of section 5, `benchmarks/final_bias.py` restores each trained agent from its last
+# checkpoint and measures its bias again, closer to the paper's way (notebook 10 has the
+# details): the estimate of the critic the Bellman target uses (the smaller of TD3's twins)
+# beside critic 1's, from 20 start states the runs never met, with the true return
+# averaged over 10 rollouts per state (LunarLander's engines scatter at random); for TD3
+# also the return of the smoothed policy whose value its target teaches. Box2D's states
+# cannot be set from an observation, so unlike notebook 10 there are no replayed states.
+
+# %%
+FINAL_BIAS = Path("..") / "benchmarks" / "results" / "published_bias"
+final_bias = [json.loads(path.read_text()) for path in sorted(FINAL_BIAS.glob("*.json"))]
+print(f"{'preset':32s} | seed | states x rollouts | target critic | critic 1 | true return | bias (target) | "
+      "bias (critic 1) | smoothed return | smoothing gap")
+for record in final_bias:
+    smoothed = (f"{record['smoothed_return']:15.1f} | {record['smoothing_gap']:+13.1f}" if "smoothing_gap" in record
+                else f"{'-':>15s} | {'-':>13s}")
+    print(f"{record['preset']:32s} | {record['seed']:4d} | {record['states']:>8d} x {record['rollouts']:<6d} | "
+          f"{record['target_estimate']:13.1f} | {record['estimate']:8.1f} | {record['return']:11.1f} | "
+          f"{record['target_bias']:+13.1f} | {record['bias']:+15.1f} | {smoothed}")
+
+# %% [markdown]
+# **What the final measurement shows.** At the end of the zoo's budget, DDPG's critics
+# overrate their own policies on LunarLander by +25.8 to +33.6 (estimates 45.6 to 51.6 against
+# true returns of 12.0 to 21.9 from these start states: two to four times the value), and TD3's
+# underrate theirs a little, by -3.1 to -10.2. Here the smaller twin and critic 1 differ by
+# less than half a point (TD3 seed 0: 18.0 against 18.3), and target smoothing builds in
+# almost nothing (gaps of +0.1 to +0.5): on LunarLander TD3's critics are simply close to
+# the truth. On Pendulum at the zoo's settings the two algorithms barely differ: DDPG +11.1 to
+# +12.3, TD3 +10.0 to +10.7, and TD3's smoothed policy collects 6.5 to 6.6 less than its
+# noise-free one, so against the policy its target teaches (bias plus gap), TD3's critics
+# overrate by more than DDPG's. One measurement per run, at its end, from start states only; notebook 10 follows the
+# bias through training and at replayed states.
+#
 #
 # ## References
 #
