@@ -49,6 +49,7 @@ import numpy as np
 from IPython.display import Image, display
 
 from ddpg_tf import DDPGAgent, plot_rewards, train
+from ddpg_tf.bias import replayed_states_bias
 from ddpg_tf.course import budget, is_quick, run_dir
 from ddpg_tf.diagnostics import LearningDiagnostics
 
@@ -131,12 +132,12 @@ for episode, value in tutorial.items():
     print(f"{episode:>7} | {value:>8} | {ours}")
 
 # %% [markdown]
-# This run (seed 0) starts where the tutorial's does: about -1354 at episode 0 against its
-# -1384, and -1350 at episode 10 against -1246, which is what a pendulum that is not yet
-# controlled scores. Then it pulls ahead: at episode 20 the average is already -796
-# (tutorial: -1032), at episode 30 it is -188, and at episode 190 it is -128 against the
-# tutorial's -198. Both ends agree in kind: the agent learns to swing up and hold the
-# pendulum, and finishes in the range of a working policy.
+# This run (seed 0, on this machine's CPU) starts where the tutorial's does: -1354 at
+# episode 0 against its -1384, and -1371 at episode 10 against -1246, which is what a
+# pendulum that is not yet controlled scores. Then it pulls ahead: at episode 20 the average
+# is already -838 (tutorial: -1032), at episode 30 it is -235 (the progress lines above), and
+# at episode 190 it is -129 against the tutorial's -198. Both ends agree in kind: the agent
+# learns to swing up and hold the pendulum, and finishes in the range of a working policy.
 #
 # Do not read more into the gap than that. It is one run on each side, and the two runs do
 # not train the same thing: this agent uses per-sample Bellman targets, target networks
@@ -159,21 +160,21 @@ plot_rewards(rewards, path=figure_path, title="DDPG Training on Pendulum-v1")
 display(Image(filename=figure_path))  # the saved file itself
 
 # %% [markdown]
-# The curve has three parts. For the first 18 episodes every score lies between about
-# -860 and -1850 (the first 10 average -1377): the critic is still learning what the
-# rewards mean and the actor follows a poor guide. Episode 18 is the first good one (-9),
-# and from episode 20 good episodes become the rule: the 10-episode average first passes
-# -300 at episode 27. From then on the agent keeps the skill: from episode 50 onward every
-# episode scores between -382 and -1 (mean -158), none below -400 (numbers in the cell
-# below).
+# The curve has three parts. At first the scores are those of a pendulum nobody controls
+# (the first 10 episodes average -1400, the worst -1849): the critic is still learning what
+# the rewards mean and the actor follows a poor guide. Then, within a few episodes after the
+# twentieth, good episodes become the rule: the 10-episode average first passes -300 at
+# episode 29. From then on the agent keeps the skill: from episode 50 onward the episodes
+# score between -469 and -1 (mean -164), and only 1 of those 150 is below -400 (numbers in
+# the cell below the next).
 #
 # The spread that remains is not the policy getting worse and better. The starting angle
 # changes from episode to episode (a start near upright needs almost no work, a start
 # hanging down needs a full swing-up), and every training action still carries noise of
 # standard deviation 0.2, which never decays here. The green line shows it: the noise-free
-# evaluations, always from the same 5 start states, score -1175 after episode 9 and -818
-# after episode 19, then -172 after episode 29, and from episode 39 to the end every
-# evaluation's mean lies between -173 and -166 (numbers in the cell below). The policy
+# evaluations, always from the same 5 start states, score -1083 after episode 9 and -816
+# after episode 19, then -163 after episode 29, and from episode 39 to the end every
+# evaluation's mean lies between -180 and -163 (numbers in the cell below). The policy
 # itself hardly changes after episode 30; the training curve's ups and downs are the noise
 # and the start states. Notebook 06 tests the policy from many more start states.
 
@@ -223,11 +224,15 @@ def plot_diagnostics(runs, title):
             known = [r for r in records if r[key] is not None]  # None before the first update
             ax.plot([r["episode"] for r in known], [r[key] for r in known], label=label)
     axes[0].set_yscale("log")
-    axes[2].axhspan(-1630, 0, color="0.92", label="possible values", zorder=0)
-    for ax, name in zip(axes, ("critic loss (log scale)", "actor loss = -mean Q on its batch",
-                               "mean Q(s, actor(s)), replayed states")):
+    low, high = axes[2].get_ylim()  # the curves' own range: the band must not squash them
+    axes[2].axhspan(-1630, 0, color="0.92", label="possible values (-1630 to 0)", zorder=0)
+    axes[2].set_ylim(low, high)
+    for ax, name, unit in zip(axes, ("critic loss (log scale)", "actor loss = -mean Q on its batch",
+                                     "mean Q(s, actor(s)), replayed states"),
+                              ("squared error to the Bellman target", "actor loss", "mean Q")):  # fmt: skip
         ax.set_title(name, fontsize=10)
         ax.set_xlabel("episode")
+        ax.set_ylabel(unit)
         ax.grid(alpha=0.3)
     axes[2].legend(fontsize=8)
     figure.suptitle(title, fontsize=11)
@@ -246,19 +251,22 @@ for first, last in ((0, 24), (25, 49), (50, 99), (100, 149), (150, 199)):
         print(f"{first:>4}-{last:<4} | {np.median([r['critic_loss'] for r in block]):20.2f} | "
               f"{np.mean([r['actor_loss'] for r in block]):17.1f} | {np.mean([r['mean_q'] for r in block]):13.1f} | "
               f"{np.mean(rewards[first:last + 1]):22.0f}")
+print(f"replay buffer: {agent.buffer.size():,} transitions held of a capacity of {agent.buffer.capacity:,}")
 
 # %% [markdown]
 # A healthy run, read from the figure and the table. The **critic loss** is small at first
-# (median 0.45 over episodes 0-24, when every value is still close to the first rewards),
+# (median 0.52 over episodes 0-24, when every value is still close to the first rewards),
 # grows while the policy learns to swing up and the values of different states spread
-# apart (2.11 and 3.18 over episodes 25-99), then comes down (1.31 over the last 50). It
+# apart (2.80 and 4.70 over episodes 25-99), then comes down (2.25 over the last 50). It
 # never settles at zero: the targets keep moving with the critic. The **actor loss** rises
-# to about 115 near episode 30, while the critic learns how costly the hanging-down
-# states are, then falls to 18.5 on average over the last 50 episodes as the policy holds
-# the pendulum up. **Mean $Q$** mirrors it (-92.5 over episodes 25-49, -20.0 over the last
-# 50) and stays far inside the possible range. It is measured on replayed states, so it
-# follows what the buffer holds as well as the policy: as old, hanging-down transitions
-# make way for upright ones, the values it averages rise.
+# to its peak near episode 30, while the critic learns how costly the hanging-down states
+# are, then falls to 22.9 on average over the last 50 episodes as the policy holds the
+# pendulum up. **Mean $Q$** mirrors it (-96.4 over episodes 25-49, -24.4 over the last 50)
+# and stays far inside the possible range. It is measured on replayed states, so it
+# follows what the buffer holds as well as the policy. Nothing is ever thrown out in this
+# run (the buffer holds every transition, see the last line of the table's cell): the
+# hanging-down transitions of the first episodes stay, but the upright ones come to
+# outnumber them, so the values it averages rise.
 
 # %% [markdown]
 # ### A run that does not learn
@@ -291,18 +299,31 @@ for label, records in (("tau = 0.005", diagnostics.records[:len(broken_diagnosti
           f"mean Q first {q[0]:7.1f}, last {q[-1]:7.1f}, lowest {q.min():7.1f}, highest {q.max():7.1f}")
 
 # %% [markdown]
+# Is that mean $Q$ right about the bad policy? `ddpg_tf.bias.replayed_states_bias` (notebook
+# 10) starts a noise-free rollout of the `tau = 1` agent's policy at each of a batch of
+# states from its own buffer, and compares its critic's estimate at those states with the
+# discounted return the policy really collects from them:
+
+# %%
+replayed = broken.buffer.uniform_sample(budget(100, 8), rng=np.random.default_rng(1)).states
+truth = replayed_states_bias(broken, "Pendulum-v1", replayed, horizon=budget(1000, 50))
+print(f"tau = 1, {len(replayed)} replayed states: critic's mean Q {np.mean(truth['estimates']):.1f}, "
+      f"true discounted return of its policy {truth['return']:.1f} (bias {truth['bias']:+.1f})")
+
+# %% [markdown]
 # Without target networks the run fails, but not in the way "divergence" usually means.
-# Its critic loss starts in the thousands and comes down, yet stays between about 30 and
-# 400 (median 188, against 1.35 for the healthy run over the same 60 episodes): every
-# update moves the target it is fitting. Its mean $Q$ does not run away: it sits between
-# -953 and -589 (-741 at the end), inside the possible range and close to -709, the true
-# value of a constant torque of -2 that notebook 07 measured for these agents. The critic
-# has learned the value of a bad policy quite accurately, and the actor does not improve
-# (the last 10 training episodes average -1412, against -131 for the healthy run at the
-# same point). So the signs to look for in a run of your own: a critic loss that stays
-# orders of magnitude above a healthy run's, and a mean $Q$ that settles at the level of a
-# failing policy instead of rising with the returns. A mean $Q$ that leaves the grey band
-# (values no reward sequence can produce) is the other sign, a critic that diverges.
+# Its critic loss starts in the thousands and comes down, yet stays one to three orders of
+# magnitude above the healthy run's (median 190.70, against 1.80 for the healthy run over the
+# same 60 episodes): every update moves the target it is fitting. Its mean $Q$ does not run
+# away: it sits between -922.9 and -449.2 (-591.8 at the end), inside the possible range.
+# And it is roughly right about the policy it has: at 100 of its replayed states its estimate
+# is -588.8 against a true return of -518.0 from the same states, 70.8 too low. The critic
+# has learned the value of a bad policy, and the actor does not improve (the last 10
+# training episodes average -1117, against -141 for the healthy run at the same point). So
+# the signs to look for in a run of your own: a critic loss that stays orders of magnitude
+# above a healthy run's, and a mean $Q$ that settles at the level of a failing policy
+# instead of rising with the returns. A mean $Q$ that leaves the grey band (values no reward
+# sequence can produce) is the other sign, a critic that diverges.
 
 # %% [markdown]
 # ## Saving the agent and the history
@@ -340,15 +361,13 @@ env.close()
 # ## What to take away
 #
 # * With the tutorial's loop and defaults, seed 0 learns Pendulum in about 30 episodes and
-#   keeps it: the progress lines from episode 30 to the end read between -124 and -196
-#   (-128 at episode 190; the tutorial reports -198).
-# * The 200 episodes (40,000 environment steps, one gradient step each) took 226 s in the
-#   run stored here, about 180 steps/s, with the 20 evaluations and the diagnostics, on a
-#   2-core CPU machine where a short test ran beside it for part of the time. An earlier
-#   run of this notebook, with the same rewards to the last digit and nothing else running,
-#   took 153 s (about 260 steps/s, before evaluations and diagnostics were added). The
-#   tutorial's eager code needs over half an hour for the same
-#   run on such a machine; the package compiles each update into one XLA call
+#   keeps it: the progress lines from episode 40 to the end read between -124 and -213
+#   (-129 at episode 190; the tutorial reports -198).
+# * The 200 episodes (40,000 environment steps, one gradient step each) took 334 s in the
+#   run stored here, 120 steps/s, with the 20 evaluations and the diagnostics, on a 2-core
+#   AMD EPYC with little else running (a run on another CPU gives other times and digits:
+#   README, "Which digits you will see"). The tutorial's eager code needs over half an hour
+#   for the same run on such a machine; the package compiles each update into one XLA call
 #   and keeps the replay buffer in a preallocated array.
 # * The agent is saved in `run_dir() / "pendulum_agent"`, the rewards in
 #   `pendulum_rewards.json` and the figure in `ddpg_training.png`, all in the run folder.
