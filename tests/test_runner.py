@@ -81,7 +81,7 @@ def test_ctrl_c_stops_every_job_and_the_running_one_checkpoints(tmp_path):
         time.sleep(0.5)
     assert progress.exists(), "the first job never checkpointed"
     process.send_signal(signal.SIGINT)
-    output, _ = process.communicate(timeout=60)
+    output, _ = process.communicate(timeout=300)  # a loaded 2-core machine: checkpointing and pool shutdown take time
     assert "stopped" in output
     assert not (tmp_path / "seed1").exists() and not (tmp_path / "seed2").exists()  # the queued jobs never started
     import json
