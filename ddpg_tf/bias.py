@@ -149,6 +149,11 @@ def _set_pendulum_state(env: Any, observation: np.ndarray) -> None:
 STATE_SETTERS = {"Pendulum-v1": _set_pendulum_state}
 
 
+def _check_states_can_be_set(env_id: str) -> None:
+    if env_id not in STATE_SETTERS:
+        raise ValueError(f"cannot start a rollout at a replayed state of {env_id}: only {sorted(STATE_SETTERS)}")
+
+
 def replayed_states_bias(agent: DDPGAgent, env_id: str, states: np.ndarray, horizon: int = 1000, *,
                          smoothed: bool = False) -> dict[str, Any]:  # fmt: skip
     """The bias at states drawn from the replay buffer, as the TD3 paper measures it.
@@ -161,8 +166,7 @@ def replayed_states_bias(agent: DDPGAgent, env_id: str, states: np.ndarray, hori
     """
     import gymnasium as gym
 
-    if env_id not in STATE_SETTERS:
-        raise ValueError(f"cannot start a rollout at a replayed state of {env_id}: only {sorted(STATE_SETTERS)}")
+    _check_states_can_be_set(env_id)
     states = np.asarray(states, np.float32)
     q1, target_q = _critic_estimates(agent, states)
     envs = [gym.make(env_id).unwrapped for _ in states]
@@ -201,8 +205,8 @@ class BiasProbe(Callback):
                  smoothed: bool = False, replayed: int = 0) -> None:  # fmt: skip
         if every < 1:
             raise ValueError(f"every must be >= 1, got {every}")
-        if replayed and env_id not in STATE_SETTERS:
-            raise ValueError(f"cannot start a rollout at a replayed state of {env_id}: only {sorted(STATE_SETTERS)}")
+        if replayed:
+            _check_states_can_be_set(env_id)
         self.agent, self.env_id, self.every, self.seeds, self.horizon = agent, env_id, every, list(seeds), horizon
         self.env_kwargs, self.rollouts, self.smoothed, self.replayed = env_kwargs, rollouts, smoothed, int(replayed)
         self.records: list[dict[str, Any]] = []
