@@ -18,8 +18,8 @@
 # Q-learning and its tabular ancestors pick an action by looking at the value of
 # **every** action and taking the best one: $\arg\max_a Q(s, a)$. That works when
 # there are four arrows on a keyboard. It stops working when an action is a real
-# number: a motor torque, a steering angle, a joint that may move by 0.234 rad or
-# by 0.2341 rad. Between any two torques there are infinitely many others, so
+# number: a motor torque, a steering angle, a joint that may move by a quarter of a radian
+# or by a ten-thousandth of a radian more. Between any two torques there are infinitely many others, so
 # there is no list of actions to look through.
 #
 # This notebook makes that concrete:

@@ -189,7 +189,7 @@ print("  Pendulum, both         :", np.round(probe_actor(2.0)(ends).numpy()[:, 0
 # code kept in `benchmarks/tutorial_reference.py`) and the course's `DDPGAgent`, both
 # freshly initialised with seed 0 for an action in [0, 1], pick actions in 1,000
 # random states: first the actor's raw output, then with the Gaussian exploration
-# noise (standard deviation 0.2) and each agent's own clipping, as during training.
+# noise (standard deviation [0.2](../ddpg_tf/agent.py), both agents' default) and each agent's own clipping, as during training.
 
 # %%
 # NBVAL_CHECK_OUTPUT

@@ -392,7 +392,7 @@ print("stored as done, course:   steps", np.flatnonzero(course_dones).tolist())
 # * the course's target, $r + \gamma\,Q'(s', \mu'(s'))$ (bootstrapped);
 # * what actually follows: the pendulum is put back into the cut-off state $s'$ and
 #   the trained actor keeps going for 400 more steps, without noise; the target is
-#   $r$ plus $\gamma$ times the discounted return of those steps ($\gamma^{400} \approx 0.02$, so the
+#   $r$ plus $\gamma$ times the discounted return of those steps ($\gamma^{400} \approx 2\,\%$, so the
 #   rest is negligible). This uses the current actor, not the target actor, so it
 #   is an estimate, but an independent one.
 

@@ -477,7 +477,7 @@ for torque in (-2.0, 2.0):
 # Since the failed agents act like a constant torque, the true value of what they do
 # can be measured without their networks: start the pendulum in each of the 100 probe
 # states, hold the torque at -2 (or +2), and add up the discounted rewards
-# ($\gamma = 0.99$) over 400 steps ($0.99^{400} \approx 0.02$: the rest hardly counts). The
+# ($\gamma = 0.99$) over 400 steps ($0.99^{400} \approx 2\,\%$: the rest hardly counts). The
 # critics' final probe estimates, seed by seed, go beside it.
 
 # %%

@@ -32,7 +32,7 @@
 #   \qquad \varepsilon_t \sim \mathcal{N}(0, 1),$$
 #
 #   with $\theta = 0.15$ (the process's pull-back rate, `theta` in `ddpg_tf/noise.py`; not
-#   the actor's weights) and $\Delta t = 0.01$ (`dt`). Each step adds a small shock to the
+#   the actor's weights) and $\Delta t = 10^{-2}$ (`dt`). Each step adds a small shock to the
 #   previous value and pulls it a little back towards 0, so the noise wanders: it stays on
 #   one side of zero for many steps at a time. It is reset to 0 at the start of each episode.
 # - **No noise** (`noise_stddev=0`): the agent only ever takes the actor's own action.
@@ -255,7 +255,8 @@ for task in TASKS:
 # ## 5. Final test returns
 #
 # 10 noise-free episodes per seed after training, from start states no run trained on;
-# mean ± standard deviation over the seeds, each seed's mean, and the training time per run.
+# the seeds' mean ± the population standard deviation of their means (± below means the
+# same), each seed's mean, and the training time per run.
 
 # %%
 for task in TASKS:

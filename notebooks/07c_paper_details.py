@@ -22,13 +22,13 @@
 # - **Small output layers.** The last layer of the actor and of the critic starts with
 #   weights and biases drawn from $\mathcal{U}(-3 \cdot 10^{-3}, 3 \cdot 10^{-3})$, "to ensure the initial outputs for the
 #   policy and value estimates were near zero". Keras' default (Glorot uniform weights,
-#   zero bias) gives output weights of about $\pm 0.14$ for a 300-unit layer.
+#   zero bias) draws a 300-unit layer's output weights from $\pm\sqrt{6 / (300 + 1)}$, about 47 times the paper's bound.
 #   `DDPGAgent(final_layer_init=3e-3)`.
 # - **L2 weight decay on the critic**, $10^{-2}$: here a penalty $0.01 \sum w^2$ over the
 #   critic's kernel weights $w$ added to its loss, $L_Q + 0.01 \sum w^2$, which keeps its weights small.
 #   `DDPGAgent(critic_weight_decay=1e-2)`. The paper does not say how its $10^{-2}$ was
 #   applied, and implementations differ by a factor of two: the gradient of our penalty
-#   is $0.02\,w$, while PyTorch's `Adam(weight_decay=1e-2)` (the TD3 authors' copy of the
+#   is $2 \cdot 10^{-2}\,w$, while PyTorch's `Adam(weight_decay=1e-2)` (the TD3 authors' copy of the
 #   original DDPG) and OpenAI Baselines' `l2_regularizer(1e-2)` (which halves the sum of
 #   squares) add $0.01\,w$. The runs below use ours, twice as strong as theirs.
 # - **Batch normalisation** of the states and hidden layers, so that one set of settings
@@ -227,7 +227,7 @@ for variant, options in EARLY_VARIANTS.items():
 #   in the first updates; once `tanh` is saturated its gradient is close to zero, and the
 #   default run never left it. Exercise 3 meets the same failure with layer normalisation.
 # - **On Reacher the paper's output layers change nothing measurable** (-4.4 ± 0.4
-#   against -4.6 ± 0.6), and **the critic's weight decay hurts on every seed**: -7.9 ± 0.8,
+#   against -4.6 ± 0.6: here and below, the seeds' mean ± the population std of their test means), and **the critic's weight decay hurts on every seed**: -7.9 ± 0.8,
 #   with a median evaluation curve that stays between -10 and -8.5 throughout, where the
 #   default's climbs to about -3.5. A reading we did not test: the penalty is the same
 #   whatever the rewards' scale (3.52 on the untrained critic, above), while Reacher's

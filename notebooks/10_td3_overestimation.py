@@ -85,7 +85,7 @@ print("quick mode" if is_quick() else "full mode")
 # One detail matters on Pendulum: its episodes are cut after 200 steps, but the critic
 # bootstraps through that cut (notebook 04), so it estimates the return of an episode
 # that goes on. The true return is therefore measured on rollouts of $T = 1000$ steps
-# ($0.99^{1000}$ is about $4 \cdot 10^{-5}$: what comes after is negligible). `ddpg_tf.bias` does
+# ($\gamma^{1000}$ is about $4 \cdot 10^{-5}$: what comes after is negligible). `ddpg_tf.bias` does
 # exactly this (`estimate_and_return`), and `BiasProbe` repeats it every few episodes of
 # training. Here it is on an untrained agent, whose critic knows nothing yet:
 
@@ -395,7 +395,7 @@ for name in VARIANTS:
 #   at replayed states, gives the smaller biases.
 # - **On Pendulum the returns barely differ.** The test returns' means lie between -134.9
 #   (delay alone) and -124.6 (smoothing alone), the spreads over seeds 3.7 to 17.7: no agent
-#   differs from DDPG (-132.4 ± 17.7) by more than the spread of three seeds. Pendulum is easy
+#   differs from DDPG (-132.4 ± 17.7, the sample std of its seeds' means) by more than the spread of three seeds. Pendulum is easy
 #   enough that a critic a few points too optimistic still leads to a good policy. The TD3
 #   paper measured the bias on MuJoCo tasks, where DDPG's estimate rose far above the truth;
 #   notebook 11 measures it on LunarLander and compares DDPG with TD3 on LunarLander and

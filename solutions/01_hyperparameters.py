@@ -4,6 +4,8 @@
 #     text_representation:
 #       extension: .py
 #       format_name: percent
+#       format_version: '1.3'
+#       jupytext_version: 1.19.6
 #   kernelspec:
 #     display_name: Python 3 (ipykernel)
 #     language: python
@@ -218,7 +220,8 @@ if records is not None:
 #
 # * **The defaults sit in a good range.** No value beat them by more than a few points:
 #   the best, noise 0.5 (-125.4) and actor lr 0.0001 (-126.3), against -127.7 for the
-#   defaults, differ by less than the spread between seeds (about ±20).
+#   defaults, differ by less than the spread between seeds (about ±20: the population std of the
+#   seeds' test means, as in the table).
 # * **Compare seed by seed.** Most of that ±20 is the test start states, not the
 #   training: each seed's five test episodes start from the same states whatever the
 #   hyperparameter, and the per-seed lists move together (defaults -104, -125, -154;

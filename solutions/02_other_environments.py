@@ -333,8 +333,8 @@ if results:
 # %% [markdown] tags=["solution"]
 # ## What the runs show
 #
-# Seed 0, one run per arm, the numbers printed above (the six runs took 813 s, 13.5 minutes,
-# in this run, with other work on the machine beside it; 12 minutes in an earlier one).
+# Seed 0, one run per arm, the numbers printed above (the six runs took 813 s
+# in this run, with other work on the machine beside it).
 # One seed each: read them as what happened on this seed.
 #
 # * **MountainCar: exploration decides it, then budget.** With the tutorial's noise the
@@ -353,7 +353,7 @@ if results:
 # * **BipedalWalker: neither walks** (the course's end is worth about +300). The defaults'
 #   walker made long episodes (50 in 60k steps) of about -167 and tests at -181.1; the
 #   changed settings made short ones (244 episodes) and test at -26.9, which is not walking
-#   either. At 150k steps the benchmark gives -122 ± 14 over three seeds; the zoo's 197 took
+#   either. At 150k steps the benchmark gives -122 ± 14 (the population std of three seeds' means); the zoo's 197 took
 #   a million steps.
 #
 # What it takes, then: exploration that suits the task (OU noise for the sparse mountain

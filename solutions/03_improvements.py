@@ -4,6 +4,8 @@
 #     text_representation:
 #       extension: .py
 #       format_name: percent
+#       format_version: '1.3'
+#       jupytext_version: 1.19.6
 #   kernelspec:
 #     display_name: Python 3 (ipykernel)
 #     language: python
@@ -378,7 +380,7 @@ for name in SPREAD_VARIANTS:
 # to 2 of the first four variants repeat an earlier run of this notebook to the digit.
 # Five seeds and a short budget: read these as what happened here, not as a ranking.
 #
-# * **Plain DDPG learned on all five seeds** (test means -101 to -156, -136.3 ± 20.8),
+# * **Plain DDPG learned on all five seeds** (test means -101 to -156, -136.3 ± 20.8, mean ± population std of the five seeds' test means),
 #   passing -400 by episode 13 to 22.
 # * **Prioritized replay matched it on four seeds** (within 6 points of plain DDPG's test
 #   on seeds 0 to 3, -400 passed within one episode of it) **and failed on seed 4** (-984.1).

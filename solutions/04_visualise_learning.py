@@ -4,6 +4,8 @@
 #     text_representation:
 #       extension: .py
 #       format_name: percent
+#       format_version: '1.3'
+#       jupytext_version: 1.19.6
 #   kernelspec:
 #     display_name: Python 3 (ipykernel)
 #     language: python
@@ -294,7 +296,7 @@ if ready:
 #   ordering of how much cost is still to come from each state, which is what $Q$ estimates.
 # * **Across actions, $Q$ varies little.** At episode 50 the whole torque range changes $Q$ by
 #   7.3, 11.4 and 0.7 in the three states, against levels in the hundreds: one step's torque
-#   matters little when about 100 discounted steps follow ($\gamma = 0.99$). That is why the
+#   matters little when about $1 / (1 - \gamma) = 100$ discounted steps follow. That is why the
 #   plot shows each curve minus its mean: drawn at their levels, the curves look flat.
 # * **The actor follows the slope where there is one.** For the hanging and the horizontal
 #   states the curves fall from left to right from episode 10 on, and the actor's torque
