@@ -33,10 +33,10 @@
 #    setting on a grid.
 #
 # The two custom environments live in `ddpg_tf/envs.py`; importing it registers
-# them with gymnasium. All timings below are from one full run (8.0 minutes in all)
-# on a shared 2-core CPU machine: no other training run held the machine's CPU lock
-# meanwhile, but other engineers' work may have run beside it now and then (the
-# load average was 2.1 to 3.6 during the run), so read the times as rough.
+# them with gymnasium. All timings below are from one full run (about 24 minutes in
+# all, most of it the training runs whose times are printed) on a 2-core AMD EPYC CPU,
+# with no other training beside it; as everywhere in the course, the digits are this
+# CPU's, and another CPU gives results of the same shape with other digits.
 
 # %%
 import time
@@ -85,26 +85,32 @@ def agent_policy(agent):
     return lambda observation: agent.get_action(observation, add_noise=False)
 
 
-def plot_learning(history, baselines, title, window=10):
+def plot_learning(history, baselines, title, window=10, zoom=None):
     """Episode returns with their moving average, and horizontal lines for baseline policies.
 
     The legend sits below the axes and the y range leaves room above the highest line,
-    so no baseline hides under the frame or behind the legend.
+    so no baseline hides under the frame or behind the legend. ``zoom=(low, high)`` adds a
+    second panel on that range of returns, for baselines too close to tell apart at full scale.
     """
-    figure, axes = plt.subplots(figsize=(8, 4.8), dpi=90)
-    axes.plot(history, alpha=0.35, label="training episode (with noise)")
-    axes.plot(moving_average(history, window), linewidth=2, label=f"average of last {window}")
-    styles = [("--", "k"), (":", "k"), ("-.", "tab:red"), ((0, (5, 2, 1, 2, 1, 2)), "tab:purple")]
-    for (name, value), (style, colour) in zip(baselines.items(), styles):
-        axes.axhline(value, linestyle=style, color=colour, alpha=0.8, linewidth=1.4, label=f"{name}: {value:.1f}")
-    values = np.concatenate([np.asarray(history, float), list(baselines.values())])
-    span = values.max() - values.min()
-    axes.set_ylim(values.min() - 0.05 * span, values.max() + 0.08 * span)
-    axes.set_title(title)
-    axes.set_xlabel("Episode")
-    axes.set_ylabel("Total Reward")
-    axes.grid(alpha=0.3)
-    axes.legend(loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2, fontsize=8)
+    figure, all_axes = plt.subplots(1, 2 if zoom else 1, figsize=(13 if zoom else 8, 4.8), dpi=90, squeeze=False)
+    styles = [("--", "tab:green"), (":", "black"), ("-.", "tab:red"), ((0, (5, 2, 1, 2, 1, 2)), "tab:purple")]
+    for panel, axes in enumerate(all_axes[0]):
+        axes.plot(history, alpha=0.35, label="training episode (with noise)")
+        axes.plot(moving_average(history, window), linewidth=2, label=f"average of last {window}")
+        for (name, value), (style, colour) in zip(baselines.items(), styles):
+            axes.axhline(value, linestyle=style, color=colour, alpha=0.9, linewidth=1.6, label=f"{name}: {value:.1f}")
+        if panel == 0:
+            values = np.concatenate([np.asarray(history, float), list(baselines.values())])
+            span = values.max() - values.min()
+            axes.set_ylim(values.min() - 0.05 * span, values.max() + 0.08 * span)
+            axes.set_title(title)
+        else:
+            axes.set_ylim(*zoom)
+            axes.set_title(f"the same, returns {zoom[0]} to {zoom[1]}")
+        axes.set_xlabel("Episode")
+        axes.set_ylabel("Total Reward")
+        axes.grid(alpha=0.3)
+    all_axes[0][0].legend(loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2, fontsize=8)
     figure.tight_layout()
     return figure
 
@@ -161,18 +167,17 @@ plot_learning(arm_history, {"DDPG test (no noise)": arm_test.mean(), "random pol
 plt.show()
 
 # %% [markdown]
-# In this run (seed 0, 400 episodes, 115 s on a 2-core CPU) the noise-free arm scores
-# a mean return of -5.84 on the ten held-out targets (between -3.7 and -8.7 per
-# episode), against -11.12 for doing nothing and -42.01 for random torques. The
-# zero-action baseline is the one to beat: it is not a bad score, since
-# standing still costs no torque and the target is never far away. The training
-# curve also shows a dip early on (the average of the last 40 episodes falls to
-# -88.5 around episode 40) while the untrained actor swings the arm hard, before the
-# critic has learnt what that costs. Later, the training episodes (with noise of
-# standard deviation 0.2 on every torque) are no better than doing nothing: from
-# episode 160 on, the logged averages of the last 40 lie between -13.8 and -10.8,
-# around the zero action's -11.1. Only the noise-free policy beats the zero action.
-# One seed; other seeds will differ in detail.
+# In this run (seed 0, 400 episodes, 110 s) the noise-free arm scores a mean return of
+# -5.22 on the ten held-out targets (between -3.9 and -7.9 per episode), against -11.12
+# for doing nothing and -42.01 for random torques. The zero-action baseline is the one to
+# beat: it is not a bad score, since standing still costs no torque and the target is
+# never far away. The training curve first dips (the average of the last 40 episodes is
+# -92.93 at episode 40) while the untrained actor swings the arm hard, before the critic
+# has learnt what that costs; it jumps up at about episode 55. After that the training
+# episodes, with noise of standard deviation 0.2 on every torque, are no better than
+# doing nothing: from episode 120 on the logged averages of the last 40 lie between
+# -15.62 and -11.35, at or below the zero action's -11.1. Only the noise-free policy
+# beats the zero action. One seed; other seeds will differ in detail.
 
 # %% [markdown]
 # ## 2. A car with three controls
@@ -194,8 +199,8 @@ print("assumed low:", symmetric.action_low, " high:", symmetric.action_high)
 print("share of 1000 noisy actions below 0 (steering, acceleration, braking):", (noisy < 0).mean(axis=0))
 
 # %% [markdown]
-# Half of its exploratory accelerations (49.7 %) and over a third of its brakings
-# (36 %) are negative: values the car cannot take (a real controller would clip them, so the critic would learn
+# Half of its exploratory accelerations (a share of 0.497) and over a third of its brakings
+# (0.36) are negative: values the car cannot take (a real controller would clip them, so the critic would learn
 # about actions that never happened). `train` refuses the mismatch rather than let
 # it pass:
 
@@ -263,20 +268,22 @@ car_results = {
 }
 for name, returns in car_results.items():
     print(f"{name:16s} mean return {returns.mean():7.2f}   per episode {np.round(returns, 0)}")
-plot_learning(car_history, {name: r.mean() for name, r in car_results.items()}, "DDPG on VehicleControl-v0")
+plot_learning(car_history, {name: r.mean() for name, r in car_results.items()}, "DDPG on VehicleControl-v0",
+              zoom=(170, 202))
 plt.show()
 
 # %% [markdown]
-# With the right bounds the car learns to drive: this run's noise-free policy
-# scores 196.14 on average over the ten held-out roads (193 to 198 each), against
-# 14.33 for coasting and 31.66 for random controls. The hand-written lane keeper is
-# still better, at 198.77, close to the ceiling of 200. The curve first falls below
-# zero (the logged average of the last 25 episodes is -2.71 at episode 25: the car
-# leaves the road within a few steps), climbs from about episode 45 and is at 189.59
-# by episode 100 and 195 to 196 from episode 175 on. This agent uses $\gamma = 0.95$ and an
-# exploration noise that shrinks from 0.2 by 2 % per episode to 0.05. A 150-episode
-# run with the tutorial's $\gamma = 0.99$ and a constant noise of 0.2 scored 188.14 (the
-# table below says what was tried).
+# With the right bounds the car learns to drive: this run's noise-free policy scores
+# 195.24 on average over the ten held-out roads (193 to 196 each), against 14.33 for
+# coasting and 31.66 for random controls. The hand-written lane keeper is still better,
+# at 198.77, close to the ceiling of 200. The curve first falls below zero (the logged
+# average of the last 25 episodes is -3.58 at episode 25: the car leaves the road within
+# a few steps), climbs from about episode 35, and the logged averages stay between 186.83
+# and 191.71 from episode 75 on; the zoomed panel shows the training episodes, with their
+# noise, still swinging by 10 points or more until the end. This agent uses
+# $\gamma = 0.95$ and an exploration noise that shrinks from 0.2 by 2 % per episode to
+# 0.05. The table further down trains the settings that led there, the tutorial's among
+# them.
 
 # %% [markdown]
 # ### Where the points go
@@ -318,41 +325,84 @@ for name, policy in [("DDPG (no noise)", agent_policy(car_agent)), ("lane keeper
           f"{change[2]:6.3f} | {crashes}")  # fmt: skip
 
 # %% [markdown]
-# DDPG is 2.63 points per episode short of the lane keeper. Multiplied by the 200
-# steps, the table puts almost all of that in speed: DDPG pays 2.96 points for speed
-# errors against 0.48 for the lane keeper, while its lane cost (0.38 against 0.02)
-# adds a little and its effort cost is even lower (0.54 against 0.72). It keeps the lane
-# and holds its controls as smoothly as a hand-made controller (mean change per step
-# 0.037 steering, 0.020 throttle, 0.006 brake), but its speed stays further from
-# the target: its speed cost per step is about six times the lane keeper's, whose
-# throttle and brake act on the speed error directly. (Whether that is after the
-# random start speed, after the target changes or all along is not broken down here.)
+# DDPG ends about three and a half points per episode short of the lane keeper (195.24
+# against 198.77). The largest part of the gap is effort: 0.0137 per step against 0.0036,
+# which over 200 steps is 2.7 points against 0.7 (the attempts table below prints both).
+# Speed errors cost DDPG about three times as much as the lane keeper (0.0075 against
+# 0.0024 per step) and its lane cost (0.0026 against 0.0001) adds the rest; neither car
+# crashed. The effort comes from how the controls move: DDPG's steering changes by 0.475
+# per step on average, on a range of 2, against 0.007 for the lane keeper, and its throttle
+# (0.174) and brake (0.068) move too. This agent chatters. It pays little for that because
+# the reward's effort cost, $0.1 \times \operatorname{mean}(a^2)$, charges the size of the
+# controls, not their change: steering that jumps by a quarter of its range every step
+# costs little while the angles stay small, though no real steering rack would take it.
 #
-# **What was tried** (seed 0, the same ten held-out roads, noise-free scores). The
-# rows other than the last were run outside this notebook by a script that trains and
-# scores one configuration, with everything not listed as above; two of them at a
-# time shared the 2 cores, so their times are about twice what one alone takes (the
-# first row alone took 103 s in an earlier full run of this notebook):
+# **What was tried.** The car's settings above are not the tutorial's. The cell below
+# trains the attempts that led to them, seed 0 each, everything not listed as for the
+# agent above, and scores each on the same ten held-out roads: its mean return, its
+# effort cost, and how much its controls move from step to step.
+
+# %%
+CAR_ATTEMPTS = {  # name: episodes, settings that differ from the tutorial's
+    "the tutorial's settings": (150, {}),
+    "twice the budget": (300, {}),
+    "shorter horizon": (150, {"gamma": 0.95}),
+    "and shrinking noise": (150, {"gamma": 0.95, "noise_decay": 0.98, "min_noise_stddev": 0.05}),
+}
+
+
+def car_attempt(episodes, settings):
+    agent = DDPGAgent(state_dim=sensors_count, action_dim=3, action_high=np.array([1.0, 1.0, 1.0]),
+                      action_low=np.array([-1.0, 0.0, 0.0]), seed=0, **settings)  # fmt: skip
+    start = time.perf_counter()
+    train(agent, car_env, num_episodes=episodes, max_steps=200, seed=0, verbose=False)
+    return agent, time.perf_counter() - start
+
+
+def car_scores(agent):
+    """Mean return, effort cost per step and mean |a_t - a_(t-1)| over the three controls."""
+    costs, change, _ = car_breakdown(car_env, agent_policy(agent))
+    return episode_returns(car_env, agent_policy(agent)).mean(), costs[2], change.mean()
+
+
+attempts = {}
+for name, (episodes, settings) in CAR_ATTEMPTS.items():
+    agent, seconds = car_attempt(budget(episodes, 2), settings)
+    attempts[name] = (budget(episodes, 2), settings, *car_scores(agent), seconds)
+attempts["this notebook's agent (above)"] = (car_episodes, {"gamma": 0.95, "noise_decay": 0.98},
+                                              *car_scores(car_agent), car_seconds)  # fmt: skip
+lane_effort = car_breakdown(car_env, lane_keeper)[0][2]
+print(f"{'attempt':30s} | episodes | gamma | noise                           | mean return | effort cost per step "
+      f"(per 200 steps) | mean |a_t - a_(t-1)| | training time")
+for name, (episodes, settings, mean_return, effort, change, seconds) in attempts.items():
+    noise = "0.2 x 0.98 per episode, >= 0.05" if settings.get("noise_decay") else "0.2"
+    print(f"{name:30s} | {episodes:8d} | {settings.get('gamma', 0.99):5.2f} | {noise:31s} | {mean_return:11.2f} | "
+          f"{effort:.4f} ({effort * 200:4.1f}){'':19s} | {change:20.3f} | {seconds:.0f} s")
+print(f"{'lane keeper':30s} | {'':8s} | {'':5s} | {'':31s} | {car_results['lane keeper'].mean():11.2f} | "
+      f"{lane_effort:.4f} ({lane_effort * 200:4.1f})")
+
+# %% [markdown]
+# Read down the table (one seed each, so differences of a few points say little):
 #
-# | attempt | episodes | $\gamma$ | noise | mean return | effort cost per step | mean $\lvert a_t - a_{t-1} \rvert$ | time |
-# |---|---|---|---|---|---|---|---|
-# | the tutorial's settings | 150 | 0.99 | 0.2 | 188.14 | 0.0421 | 0.446 | 189 s, shared |
-# | twice the budget | 300 | 0.99 | 0.2 | 188.84 | 0.0353 | 0.295 | 396 s, shared |
-# | shorter horizon | 150 | 0.95 | 0.2 | 193.70 | 0.0054 | 0.061 | 157 s, shared |
-# | and shrinking noise | 150 | 0.95 | $0.2 \times 0.98$ per episode, $\geq 0.05$ | 196.67 | 0.0064 | 0.020 | 135 s, shared |
-# | this notebook | 250 | 0.95 | $0.2 \times 0.98$ per episode, $\geq 0.05$ | 196.14 | 0.0027 | 0.021 | 199 s |
+# - **The tutorial's settings** learn to drive in 150 episodes (185.89) but chatter the
+#   most: the controls move by 0.366 per step and effort costs 8.0 points per episode.
+# - **Twice the budget** raises the return to 192.13 and halves the effort (3.7), but the
+#   controls still move by 0.254 per step.
+# - **A shorter horizon**, $\gamma = 0.95$, does better in 150 episodes than the tutorial's
+#   $\gamma$ did in 300 (193.92), with far calmer controls (0.070) and an effort of 1.5.
+#   A critic that looks about 20 steps ahead instead of 100 has less to learn about the
+#   far future and, in this run, a smoother policy.
+# - **Adding the shrinking noise** gives the calmest controls of all (0.030) but the
+#   lowest return (182.39) at 150 episodes.
+# - **The same for 250 episodes**, the agent above, gives the best return (195.24) and
+#   the chatter back (0.239).
 #
-# (mean $\lvert a_t - a_{t-1} \rvert$ is averaged over the three controls.) With $\gamma = 0.99$, DDPG flicked
-# its controls from step to step: its effort cost was 8.4 points per episode against the
-# lane keeper's 0.7, so 7.7 of the 10.6 points it lost; doubling the budget barely
-# helped (+0.7). One reading of why
-# $\gamma = 0.95$ helps: $Q$ is then about 20 instead of about 100, so the small per-step
-# differences between smooth and jerky controls are a five times larger part of what the
-# critic has to fit. Shrinking the noise helped again. Training longer than 150 episodes
-# with these settings did not (196.14 after 250 against 196.67 after 150). So with these
-# budgets DDPG does not beat the lane keeper: it closes 8 of the 10.6 points, and the
-# remaining 2.6 are the speed tracking measured above. Not tried here: telling the
-# critic the speed error directly, or several seeds.
+# So no setting here settles the chatter for good: in this one-seed series it comes and
+# goes with the budget, and the return and the calm of the controls rank the attempts
+# differently. On these numbers $\gamma = 0.95$ with the constant noise at 150 episodes is
+# the best compromise (nearly the best return in 147 s, calm controls). What would hold is
+# in the reward: a cost on the change of the controls, which is what the cooling task
+# below adds.
 
 # %% [markdown]
 # ## 3. Data-centre cooling
@@ -497,7 +547,7 @@ ddpg_trace, fixed_trace = ddpg_traces[0], fixed_traces[0]
 hours = np.arange(len(ddpg_trace)) * 0.25
 room = cooling_env.unwrapped
 
-figure, axes = plt.subplots(4, 1, figsize=(9, 10), dpi=90, sharex=True)
+figure, axes = plt.subplots(4, 1, figsize=(11.5, 10), dpi=90, sharex=True)
 band = (room.target_temperature - room.comfort_half_width, room.target_temperature + room.comfort_half_width)
 axes[0].axhspan(*band, color="g", alpha=0.12, label="comfort band")
 axes[0].plot(hours, ddpg_trace[:, 0], label="DDPG")
@@ -516,7 +566,7 @@ for ax, column, name in [(axes[2], 3, "fan speed"), (axes[3], 4, "cooling power"
 axes[3].set_xlabel("hours")
 for ax in axes:
     ax.grid(alpha=0.3)
-    ax.legend(loc="upper right", fontsize=8)
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)  # beside the panel, over no curve
 figure.tight_layout()
 plt.show()
 
@@ -528,53 +578,97 @@ for name, rows in [("DDPG", ddpg_trace), ("best fixed", fixed_trace)]:
 print(f"training time: arm {arm_seconds:.0f} s, car {car_seconds:.0f} s, cooling {cooling_seconds:.0f} s")
 
 # %% [markdown]
-# Over the ten held-out episodes DDPG's mean return is -239.0, against -637.4 for
-# the best of the 121 fixed settings (fan 0.6, cooling 0.6), and it is better on all
-# ten. It trained for 150 episodes (139 s here); its training average (with noise,
-# which itself pays switching cost) stayed between -312 and -289 from episode 45 on. Its switching
-# cost is only 5.5 points per episode: its settings move by 0.025 (fan) and 0.027
-# (cooling) per 15-minute step on average. In the traced episode below it keeps the
-# room in the comfort band 99.5 % of the time (68.9 to 73.6 °F) at a mean of 124.6 kW,
-# while the best fixed setting lets the room climb to 92.2 °F when the load peaks
-# (20.0 % of steps in the band) on 103.7 kW.
+# Is DDPG's mix of fan and cooling the cheapest for the cooling it gets? The room is
+# cooled by $\text{cooling} \times \text{fan}$, and fan power grows with the cube of its speed.
+# Take DDPG's median settings in the traced episode, and the split that gives the same
+# product with fan and cooling equal, and compare the plant's power
+# (`DataCentreCoolingEnv.plant_power`) on a hot afternoon, 85 °F outside:
+
+# %%
+fan, cool = np.median(ddpg_trace[:, 3]), np.median(ddpg_trace[:, 4])
+even = np.sqrt(fan * cool)
+for name, (f, c) in (("DDPG's median settings", (fan, cool)), ("the same product, split evenly", (even, even))):
+    print(f"{name:31s}: fan {f:.2f}, cooling {c:.2f}, cooling x fan {f * c:.3f}, "
+          f"power {room.plant_power(f, c, 85.0):6.1f} kW")
+print(f"the even split saves {room.plant_power(fan, cool, 85.0) - room.plant_power(even, even, 85.0):.1f} kW")
+
+# %% [markdown]
+# Over the ten held-out episodes DDPG's mean return is -241.7, against -637.4 for the
+# best of the 121 fixed settings (fan 0.6, cooling 0.6), and it is better on all ten. It
+# trained for 150 episodes (140 s); its training average (with noise, which itself pays
+# switching cost) stayed between -319.81 and -292.04 from episode 45 on. Its switching
+# cost is only 2.2 points per episode: its fan does not move at all (0.000 per 15-minute
+# step) and its cooling by 0.018 per step on average. In the traced episode above it keeps
+# the room in the comfort band 92.0% of the time (71.1 to 75.3 °F, just over the band's
+# top at the load's peaks) at a mean of 123.7 kW, while the best fixed setting lets the
+# room climb to 92.2 °F when the load peaks (20.0% of steps in the band) on 103.7 kW.
 #
-# The traces show how: DDPG holds the fan at full speed (but for a brief dip to 0.89
-# at the start) and, after a first hour in
-# which it overshoots (cooling up to 0.99, then down near 0), moves the cooling power
-# slowly with the heat load, between about 0.25 and 0.7, with no step-to-step flipping.
-# It is smooth, but not yet the cheapest way to cool: a fan at full speed costs 50 kW
-# by itself, and with fan power cubic in speed a slower fan with more cooling can
-# remove the same heat for less power: fan 0.67 with cooling 0.67 removes almost as much as
-# fan 1.0 with cooling 0.45 ($\text{cooling} \times \text{fan}$ 0.449 against 0.45), for 10.8 kW less at 85 °F outside. That is where a
-# better policy would gain.
+# The traces show how: DDPG holds the fan at full speed for the whole episode and moves
+# the cooling power slowly with the heat load, higher while the load is high, with no
+# step-to-step flipping. It is smooth, but not the cheapest way to cool: a fan at full
+# speed costs 50 kW by itself, and with fan power cubic in speed a slower fan with more
+# cooling removes the same heat for less power. DDPG's median settings (fan 1.00, cooling
+# 0.43) and the even split with the same product (fan 0.66, cooling 0.66) both give
+# $\text{cooling} \times \text{fan} = 0.430$, and at 85 °F outside the even split needs
+# 116.2 kW against 127.3 kW: 11.1 kW less. That is where a better policy would gain.
+
+# %% [markdown]
+# **Why the switching cost.** Without it, nothing in the reward speaks against switching
+# fan and cooling between off and full from one step to the next. The cell below trains
+# the same agent with `switching_cost=0` and scores both on the ten held-out episodes:
+# how much the settings move, comfort and power, and the return with and without the cost.
+
+# %%
+free_env = rescale_observations(gym.make(DATA_CENTRE_ID, switching_cost=0.0))
+free_agent = DDPGAgent.from_env(free_env, seed=0)
+start = time.perf_counter()
+train(free_agent, free_env, num_episodes=cooling_episodes, max_steps=200, seed=0, verbose=False)
+free_seconds = time.perf_counter() - start
+
+
+def cooling_scores(agent):
+    """Mean |a_t - a_(t-1)|, share of steps in the band, mean power, return without and with the cost."""
+    traces = [trace(cooling_scaled, agent_policy(agent), seed) for seed in EVAL_SEEDS]
+    rows = np.concatenate(traces)
+    change = np.mean([np.abs(np.diff(t[:, 3:5], axis=0)).mean() for t in traces])
+    inside = np.mean(np.abs(rows[:, 0] - room.target_temperature) <= room.comfort_half_width)
+    without = episode_returns(free_env, agent_policy(agent)).mean()
+    return change, inside, rows[:, 1].mean(), without, np.mean([t[:, 5].sum() for t in traces])
+
+
+print(f"{'trained with':22s} | mean |a_t - a_(t-1)| | in comfort band | mean power | return without the cost | "
+      "with it (0.5)")
+for name, agent in (("switching_cost=0", free_agent), ("switching_cost=0.5", cooling_agent)):
+    change, inside, power, without, with_cost = cooling_scores(agent)
+    print(f"{name:22s} | {change:20.3f} | {inside:15.1%} | {power:7.1f} kW | {without:23.1f} | {with_cost:.1f}")
+print(f"training time without the cost: {free_seconds:.0f} s")
+
+# %% [markdown]
+# Trained without the cost, the agent switches: its settings move by 0.743 per step on
+# average, on a range of 1, against 0.009 with the cost. And the switching does not hurt
+# the room: over the ten episodes it keeps 94.1% of steps in the comfort band against
+# 87.8%, on 88.9 kW against 117.5 kW, and its return without the cost is -181.7 against
+# -239.5, about 58 points better. Charged the cost, its switching makes it the worse of
+# the two (-330.0 against -241.7). It trained in 150 s.
 #
-# **Why the switching cost.** Before it was added, this notebook's DDPG policy
-# (then trained on a six-number observation without the settings in force) switched
-# fan and cooling between full and off almost every step: with nothing in the
-# reward against it, bang-bang control was as good as any. The experiment script
-# used for the car (outside this notebook; seed 0, 150 episodes, noise 0.2, $\gamma = 0.99$,
-# each policy scored on the same ten held-out episodes, two runs sharing the 2 cores)
-# measured what the cost changes (comfort band and power over all ten episodes):
-#
-# | trained with | mean $\lvert a_t - a_{t-1} \rvert$ | in comfort band | mean power | return without the cost | with it (0.5) |
-# |---|---|---|---|---|---|
-# | `switching_cost=0` | 0.221 | 58.6 % | 113.8 kW | -256.3 | -300.6 |
-# | `switching_cost=0.5` (default, as here) | 0.026 | 91.5 % | 113.8 kW | — | -239.0 |
-#
-# Trained without the cost, DDPG changes its settings about eight times as much per
-# step and pays 44 points per episode for it under the default reward; the smooth policy
-# trained with the cost scores 62 points better there (-239.0 against -300.6): with the
-# cost in the reward, smooth control is what scores well. The second row is this
-# notebook's configuration, and its -239.0 is reproduced above. (The first row's policy is less
-# bang-bang than the old one, whose observation lacked the settings in force: one
-# seed each, so read these as one sample, not a law.)
+# So the switching cost buys calm settings at a price of about 29 kW on average, and
+# whether that is worth paying is the designer's decision (how much a real plant's wear
+# from cycling costs), not the agent's: the agent optimises the reward it is given. One
+# reading of why switching is so cheap here, from the model rather than from a run: the
+# room is cooled by $\text{cooling} \times \text{fan}$, so running both at full for a
+# share $d$ of the time removes as much heat as holding both at $\sqrt{d}$, while the
+# chiller's power, linear in the cooling setting, is smaller for the first ($d$ against
+# $\sqrt{d}$ of its full power; the fan's, cubic, is larger: $d$ against $d^{3/2}$).
+# Where the chiller's share of the power is the larger, the model favours bang-bang
+# control, and the switching cost is what stands in for the wear that makes a real plant
+# avoid it.
 
 # %% [markdown]
 # ## What to take away
 #
 # - An application is a choice of environment, bounds and reward; the agent is the
-#   same `DDPGAgent` throughout. The three tasks trained in 115 s (arm), 199 s (car)
-#   and 139 s (cooling) here.
+#   same `DDPGAgent` throughout. The three tasks trained in 110 s (arm), 310 s (car)
+#   and 140 s (cooling) here.
 # - Give each action dimension its own range (`action_low`): the tutorial's
 #   symmetric `action_high` lets the car "brake negatively".
 # - Rescale observations that mix units (`rescale_observations`, gymnasium's
@@ -584,5 +678,6 @@ print(f"training time: arm {arm_seconds:.0f} s, car {car_seconds:.0f} s, cooling
 #   hand-tuned lane keeper, with one seed each.
 # - Read the behaviour, not just the return: chatter is invisible in a learning
 #   curve. If smooth control matters, the reward must say so, as the cooling task's
-#   switching cost does. The car's small effort cost was not enough with $\gamma = 0.99$
-#   (its controls flickered); with $\gamma = 0.95$ it was.
+#   switching cost does (its settings move by 0.009 per step with it, 0.743 without).
+#   The car's effort cost charges the size of its controls, not their change, and its
+#   chatter came and went with $\gamma$, the noise and the budget in the attempts above.
