@@ -50,7 +50,7 @@
 # | soft target update $\tau$ | $10^{-3}$ | $5 \cdot 10^{-3}$ |
 # | replay buffer | $10^{6}$ transitions | $10^{5}$ transitions |
 # | hidden layers' initial weights | $\mathcal{U}(-1/\sqrt{f}, 1/\sqrt{f})$, $f$ the layer's fan-in | Keras' Glorot uniform |
-# | exploration noise | Ornstein-Uhlenbeck, $\theta$ = [0.15](https://arxiv.org/abs/1509.02971), $\sigma$ = 0.2 | Gaussian, std 0.2 |
+# | exploration noise | Ornstein-Uhlenbeck, $\theta$ = [0.15](https://arxiv.org/abs/1509.02971), $\sigma$ = [0.2](https://arxiv.org/abs/1509.02971) | Gaussian, std [0.2](../ddpg_tf/hyperparameters.py) |
 # | where the critic takes the action | its second hidden layer | the same |
 #
 # (The same in both: 400 and 300 hidden units, minibatches of 64, the discount $\gamma$.) Notebook 07b
@@ -142,28 +142,30 @@ runs = load_or_run(run_dir() / "paper_details.json", SETTINGS, KEYS, run_one, re
 # %% [markdown]
 # ## 3. Learning curves and final tests
 #
-# One thin line per seed and a thick line for the median over seeds: on Pendulum a single
-# seed that never swings up would drag a mean far below the other four.
+# One panel per task and setting: each seed in a colour of its own (the same seed has the
+# same colour in every panel, so a seed that fails can be followed across settings), and
+# the median over seeds in black. On Pendulum a single seed that never swings up would
+# drag a mean far below the other four; the median is not moved by it.
 
 # %%
-figure, axes = plt.subplots(1, len(TASKS), figsize=(6.2 * len(TASKS), 3.8))
-for ax, task in zip(axes, TASKS):
+figure, axes = plt.subplots(len(TASKS), len(VARIANTS), figsize=(5.2 * len(VARIANTS), 3.6 * len(TASKS)),
+                            sharey="row", squeeze=False)  # fmt: skip
+for row, task in zip(axes, TASKS):
     grid = np.linspace(0, TASKS[task]["steps"], 41)
-    for i, variant in enumerate(VARIANTS):
+    for ax, variant in zip(row, VARIANTS):
         values = np.array([on_step_grid(runs[f"{task}|{variant}|{seed}"]["evaluations"], "mean", grid)
-                           for seed in SEEDS])
+                           for seed in SEEDS])  # fmt: skip
         covered = ~np.isnan(values).any(axis=0)
-        for row in values:
-            ax.plot(grid[covered] / 1000, row[covered], color=f"C{i}", alpha=0.25, linewidth=0.8)
-        ax.plot(grid[covered] / 1000, np.median(values[:, covered], axis=0), color=f"C{i}", linewidth=2,
-                label=variant)
-    ax.set_title(task, fontsize=10)
-    ax.set_xlabel("environment steps (thousands)")
-    ax.set_ylabel("noise-free evaluation return")
-    ax.grid(alpha=0.3)
-axes[0].legend(fontsize=8)
-figure.suptitle(f"The DDPG paper's details, one at a time ({len(SEEDS)} seeds: thin lines; median: thick)",
-                fontsize=11)
+        for seed, curve in zip(SEEDS, values):
+            ax.plot(grid[covered] / 1000, curve[covered], color=f"C{seed}", linewidth=1.2, label=f"seed {seed}")
+        ax.plot(grid[covered] / 1000, np.median(values[:, covered], axis=0), color="black", linewidth=2.2,
+                linestyle="--", label="median over seeds")  # fmt: skip
+        ax.set_title(f"{task}: {variant}", fontsize=9)
+        ax.set_xlabel("environment steps (thousands)")
+        ax.grid(alpha=0.3)
+    row[0].set_ylabel("noise-free evaluation return")
+axes[0][-1].legend(fontsize=8, loc="lower right")
+figure.suptitle(f"The DDPG paper's details, one at a time ({len(SEEDS)} seeds; dashed: their median)", fontsize=11)
 figure.tight_layout()
 plt.show()
 
@@ -179,13 +181,29 @@ for task in TASKS:
 # %% [markdown]
 # ## 4. Seed 4 up close
 #
-# On Pendulum, seed 4 scored exactly -1462.32 at its first evaluation (after 2 000 steps)
-# under all three settings, the same five returns each time, and under the default it
-# never scored anything else. Identical returns from different networks mean identical
-# actions. Training seed 4 (and seed 0 beside it) again for those first 2 000 steps, with
-# the same settings as the runs above, shows what the actor does then on 500 Pendulum
-# states (angles and speeds drawn uniformly): the spread of its torques, and the share of
-# states where it pushes to the bound of $\pm 2$.
+# Pendulum's seed 4 is the one that fails. Its first evaluations, under each setting, and
+# how many different evaluation means its run had:
+
+# %%
+FAILING_SEED = budget(4, 0)  # quick mode (tests) has seed 0 only
+for variant in VARIANTS:
+    evaluations = runs[f"Pendulum-v1|{variant}|{FAILING_SEED}"]["evaluations"]
+    first = evaluations[0]
+    distinct = len({round(e["mean"], 2) for e in evaluations})
+    print(f"seed {FAILING_SEED}, {variant:31s}: first evaluation after {first['steps']:,} steps, returns "
+          f"{', '.join(f'{r:.2f}' for r in first['returns'])}; {distinct} distinct means in {len(evaluations)} "
+          f"evaluations")  # fmt: skip
+
+# %% [markdown]
+# At its first evaluation, after 2 000 steps, seed 4 scored the same five returns under all
+# three settings (their mean is the flat purple line of the Pendulum panels, at about -1460);
+# under the default it never scored anything else (1 distinct mean in 10 evaluations),
+# while under the paper's output layers and under weight decay it later moved (9 and 5
+# distinct means). Identical returns from different networks mean identical actions.
+# Training seed 4 (and seed 0 beside it) again for those first 2 000 steps, with the same
+# settings as the runs above, shows what the actor does then on 500 Pendulum states (angles
+# and speeds drawn uniformly): the spread of its torques, and the share of states where it
+# pushes to the bound of $\pm 2$.
 
 # %%
 angles = np.random.default_rng(123).uniform(-np.pi, np.pi, 500)
@@ -205,38 +223,42 @@ for variant, options in EARLY_VARIANTS.items():
 # %% [markdown]
 # ## 5. What the runs show
 #
-# These runs: 5 seeds per setting, 20 000 environment steps each, on a 2-core CPU machine
-# (about 1 minute of training per run, 34 minutes for all 30; a short test ran beside
-# the first runs). Five seeds are enough to see a large effect and too few to rank
-# settings that differ by less than their seed spread.
+# These runs: 5 seeds per setting, 20 000 environment steps each, alone on a 2-core AMD
+# EPYC (30 to 47 s of training per run, 1230 s for all 30). Five seeds are enough to see a
+# large effect and too few to rank settings that differ by less than their seed spread.
+# Below, ± is the seeds' mean ± the population std of their five test means, as in the
+# table.
 #
 # - **Before training**, the paper's output layers do what the paper says: the untrained
 #   actor's torques lie between -0.002 and +0.031 and the critic's $Q$ within $\pm 0.011$,
 #   where Keras' default already gives torques up to +1.29 and $Q$ up to +0.86.
 # - **On Pendulum the three settings learn alike on the seeds that learn** (test means
-#   -114 to -153: seeds 0 to 3 under the default and the paper's output layers, seeds 0
-#   to 2 under weight decay; medians -138.5, -144.1 and -133.9). They differ in the
-#   failures, and five seeds cannot say whether that is chance: seed 4 never learned
-#   under the default (-1348.8); with the paper's output layers it swung up in 4 of its
-#   10 test episodes (-717.3); with weight decay seeds 3 and 4 both stayed partly failed
-#   (-643.7, -722.2).
+#   -112.1 to -147.0; medians -139.1, -135.4 and -132.9). They differ in the failures, and
+#   five seeds cannot say whether that is chance: seed 4 never learned under the default
+#   (-1348.8); with the paper's output layers it was stuck for its first 4 000 steps, then
+#   learned (-135.4), so all five seeds learned; with weight decay seeds 3 and 4 both stayed
+#   stuck for their first 12 000 steps, then seed 4 learned (-221.8) and seed 3 only half
+#   (-648.8). The means (-376.0 ± 486.6, -132.1 ± 12.3, -248.2 ± 204.0) are
+#   dominated by these failures; the medians are not.
 # - **Seed 4's failure is an actor pinned at the bound.** After 2 000 steps its actor
-#   gives -2.0 in every one of the 500 probe states (spread 0.000), under the default and
+#   gives -2.000 in every one of the 500 probe states (spread 0.000), under the default and
 #   under the paper's output layers alike, while seed 0's actors spread their torques
-#   (about 1.8). Starting near zero does not stop the actor from being pushed to the bound
-#   in the first updates; once `tanh` is saturated its gradient is close to zero, and the
-#   default run never left it. Exercise 3 meets the same failure with layer normalisation.
-# - **On Reacher the paper's output layers change nothing measurable** (-4.4 ± 0.4
-#   against -4.6 ± 0.6: here and below, the seeds' mean ± the population std of their test means), and **the critic's weight decay hurts on every seed**: -7.9 ± 0.8,
-#   with a median evaluation curve that stays between -10 and -8.5 throughout, where the
-#   default's climbs to about -3.5. A reading we did not test: the penalty is the same
+#   (1.870 and 1.802). Starting near zero does not stop the actor from being pushed to the
+#   bound in the first updates; once `tanh` is saturated its gradient is close to zero. The
+#   default run never left the bound; with the paper's output layers the actor left it
+#   between 4 000 and 6 000 steps, in this run. Exercise 3 meets the same failure with layer normalisation.
+# - **On Reacher the paper's output layers change nothing measurable** (-4.4 ± 0.3 against
+#   the default's -4.2 ± 0.5), and **the critic's weight decay hurts on every seed**:
+#   -8.2 ± 1.0 (-7.2 to -10.0 per seed, against -3.6 to -4.9 for the default), with a
+#   median evaluation curve that stays between about -10 and -9 throughout, where the
+#   default's climbs to about -4. A reading we did not test: the penalty is the same
 #   whatever the rewards' scale (3.52 on the untrained critic, above), while Reacher's
-#   rewards are small (about -0.1 to -0.2 per step, from returns of -4 to -10 over 50
-#   steps), so the penalty can outweigh the Bellman error it is added to and hold the
-#   critic near zero.
+#   rewards are small (returns of about -4 to -10 over 50 steps), so the penalty can
+#   outweigh the Bellman error it is added to and hold the critic near zero.
 #
 # What to take away: the paper's initialisation is harmless and makes the first outputs
-# small, but it is not what decides whether DDPG learns on these tasks; its weight decay
+# small; in this run it also freed the one seed the default lost, but one seed of five is
+# not evidence, and it did not stop that seed's actor from hitting the bound. Its weight decay
 # of $10^{-2}$ (in our form, twice the decay of the PyTorch and Baselines versions) is a
 # setting for the paper's tasks, not a default to copy: the TD3 authors' own TD3 leaves
 # it out. Whether half the decay would still hurt on Reacher, these runs do not say. Both
