@@ -412,14 +412,23 @@ for name in names:
     print(f"{name:32s} | {mine[0]['train_settings']['max_total_steps']:9,d} | {each:87s} | "
           f"{over_seeds:36s} | {zoo.mean:7.1f} ± {zoo.std:5.1f} | {minutes}")
 print("threads per run:", sorted({(run["preset"], run["machine"]["threads"]) for run in published}))
-print("\nLunarLander test episodes per seed: median, and how many of 100 scored 200 or more (a landing)")
+SOLVED = {"LunarLanderContinuous": 200, "BipedalWalker": 300}  # a landing; the task's "solved" line
+print("\nTest episodes per seed: median, and how many scored the solved line or more (LunarLander 200, a landing;")
+print("BipedalWalker 300); the evaluations (5 episodes each) over the last 100 000 steps, and the lowest after the")
+print("first evaluation at the line")
 for run in published:
-    if "LunarLander" in run["preset"]:
+    task = run["preset"].split("-", 2)[2]
+    if task in SOLVED:
+        line = SOLVED[task]
         tests = np.array(run["test_rewards"])
-        late = [e["mean"] for e in run["evaluations"] if e["steps"] >= run["train_settings"]["max_total_steps"] - 100_000]
-        print(f"  {run['preset']} seed {run['seed']}: median {np.median(tests):6.1f}, {int((tests >= 200).sum())} of "
-              f"{len(tests)} at 200 or more, lowest {tests.min():6.1f}; evaluations over the last 100 000 steps "
-              f"{min(late):5.1f} to {max(late):5.1f}")
+        evaluations = run["evaluations"]
+        late = [e["mean"] for e in evaluations if e["steps"] >= run["train_settings"]["max_total_steps"] - 100_000]
+        first = next((i for i, e in enumerate(evaluations) if e["mean"] >= line), None)
+        after = (f"lowest after the first at {line} (step {evaluations[first]['steps']:,}): "
+                 f"{min(e['mean'] for e in evaluations[first:]):6.1f}" if first is not None else f"none at {line}")
+        print(f"  {run['preset']} seed {run['seed']}: median {np.median(tests):6.1f}, {int((tests >= line).sum())} of "
+              f"{len(tests)} at {line} or more, lowest {tests.min():6.1f}; last 100 000 steps "
+              f"{min(late):5.1f} to {max(late):5.1f}; {after}")
 
 # %%
 tasks = sorted({name.split("-", 2)[2] for name in names})
@@ -463,11 +472,23 @@ plt.show()
 # point of training could rank single seeds differently. The zoo's own single runs put TD3
 # below DDPG here; our TD3 matches the zoo's figure and our DDPG falls short of it, for
 # reasons these runs do not isolate (what differs from Stable-Baselines3 is listed in
-# `benchmarks/README.md`). BipedalWalker's million-step runs are still to be made
-# (`benchmarks/published_budgets.py` resumes them from their checkpoints). The Pendulum
-# runs ran two side by side, one thread each; the LunarLander runs one at a time on two
-# threads (DDPG's seed 0 and TD3's seed 1 were stopped once and resumed from their
-# checkpoints; their times count the work kept).
+# `benchmarks/README.md`).
+#
+# On BipedalWalker, at the zoo's 1 000 000 steps, the first run made so far, TD3's seed 0,
+# walks: 309.3 ± 1.0 over its 100 test episodes (median 309.2, all 100 at 300 or more,
+# the lowest 306.0), beside the zoo's 306.0 ± 56.9. Its evaluations were far less steady
+# than that test: above 200 within the first 200 000 steps, they first reached 300 at
+# 689,521 steps and still fell to -115.5 after that, and only its last 100 000 steps stay
+# between 306.8 and 310.7 (the figure). A walker that has learnt to walk can still fall
+# over for a whole evaluation; a test at another point of the run could have caught a
+# fall. DDPG's three seeds and TD3's other two (about an hour each) are still to be run
+# (`benchmarks/published_budgets.py` resumes them from their checkpoints), so this task
+# says nothing yet about DDPG against TD3.
+#
+# The Pendulum runs ran two side by side, one thread each; the LunarLander and
+# BipedalWalker runs one at a time on two threads (DDPG's LunarLander seed 0 and TD3's
+# seed 1 were stopped once and resumed from their checkpoints; their times count the work
+# kept).
 #
 # ## 6. The trained agents' bias, measured as the TD3 paper does
 #
@@ -502,8 +523,13 @@ for record in final_bias:
 # the truth. On Pendulum at the zoo's settings the two algorithms barely differ: DDPG +11.1 to
 # +12.3, TD3 +10.0 to +10.7, and TD3's smoothed policy collects 6.5 to 6.6 less than its
 # noise-free one, so against the policy its target teaches (bias plus gap), TD3's critics
-# overrate by more than DDPG's. One measurement per run, at its end, from start states only; notebook 10 follows the
-# bias through training and at replayed states.
+# overrate by more than DDPG's. On BipedalWalker TD3's seed 0 underrates a little, like its
+# LunarLander runs: its critics say 6.8 where the policy collects 9.0 (-2.2), and its
+# smoothed policy collects 7.7, a gap of +1.3 that is built in; the critic is below even
+# that. Its two critics agree to the first decimal at these states. DDPG's BipedalWalker
+# critics are still to be measured, after their runs. One measurement per run, at its
+# end, from start states only; notebook 10 follows the bias through training and at
+# replayed states.
 #
 #
 # ## References
