@@ -58,6 +58,7 @@ import ddpg_tf  # first: importing it hides TensorFlow's start-up log lines
 import json
 from pathlib import Path
 
+import gymnasium as gym
 import matplotlib.pyplot as plt
 import numpy as np
 
@@ -412,14 +413,14 @@ for name in names:
     print(f"{name:32s} | {mine[0]['train_settings']['max_total_steps']:9,d} | {each:87s} | "
           f"{over_seeds:36s} | {zoo.mean:7.1f} ± {zoo.std:5.1f} | {minutes}")
 print("threads per run:", sorted({(run["preset"], run["machine"]["threads"]) for run in published}))
-SOLVED = {"LunarLanderContinuous": 200, "BipedalWalker": 300}  # a landing; the task's "solved" line
-print("\nTest episodes per seed: median, and how many scored the solved line or more (LunarLander 200, a landing;")
-print("BipedalWalker 300); the evaluations (5 episodes each) over the last 100 000 steps, and the lowest after the")
-print("first evaluation at the line")
+SOLVED = {preset(name).env_id: gym.spec(preset(name).env_id).reward_threshold for name in names}  # None: no line
+print("\nTest episodes per seed: median, and how many scored the task's solved line (gymnasium's reward_threshold:")
+print(", ".join(f"{env_id} {line}" for env_id, line in SOLVED.items() if line is not None) + "; on LunarLander a "
+      "landing) or more; the evaluations (5 episodes each)")
+print("over the last 100 000 steps, and the lowest after the first evaluation at the line")
 for run in published:
-    task = run["preset"].split("-", 2)[2]
-    if task in SOLVED:
-        line = SOLVED[task]
+    line = SOLVED[preset(run["preset"]).env_id]
+    if line is not None:
         tests = np.array(run["test_rewards"])
         evaluations = run["evaluations"]
         late = [e["mean"] for e in evaluations if e["steps"] >= run["train_settings"]["max_total_steps"] - 100_000]
