@@ -9,6 +9,13 @@ os.environ.setdefault("TF_CPP_MIN_LOG_LEVEL", "2")
 os.environ.setdefault("MPLBACKEND", "module://matplotlib_inline.backend_inline")
 
 
+def pytest_configure(config):
+    """nbval's kernels start one at a time across the workers, their start-up failures readable."""
+    from tools.kernel_start import install
+
+    install()
+
+
 def pytest_collectstart(collector):
     """TensorFlow's log lines (stderr) and rich HTML differ run to run: compare text only."""
     if getattr(collector, "path", None) is not None and collector.path.suffix == ".ipynb":
