@@ -72,7 +72,7 @@ print("transitions in its replay buffer:", agent.buffer.size())
 TEST_EPISODES = budget(10, 2)
 test_rewards = test_agent(agent, env, episodes=TEST_EPISODES, seed=100)
 test_rewards = np.asarray(test_rewards)
-print(f"\nmean {test_rewards.mean():.1f}, std {test_rewards.std():.1f}, "
+print(f"\nmean {test_rewards.mean():.1f}, median {np.median(test_rewards):.1f}, std {test_rewards.std():.1f}, "
       f"best {test_rewards.max():.1f}, worst {test_rewards.min():.1f}")
 
 # %% [markdown]
@@ -92,24 +92,24 @@ ax.legend()
 plt.show()
 
 # %% [markdown]
-# Seven of the ten noise-free episodes (this run: agent of notebook 05, seed 0, test seeds
-# 100-109) score between -119 and -130, the same level as the tutorial's five results
-# (-129 to -145, mean -135). Three score clearly worse: -249, -248 and -313. So the mean,
-# -167.6, is below the tutorial's, while the median (-126.2) is a little above it. The
-# next section traces the spread to the episodes' start states.
+# Seven of the ten noise-free episodes (this run: the agent of notebook 05, seed 0, test seeds
+# 100-109) score between -127.75 and -116.4, the level of the tutorial's five results (-129 to
+# -145, mean -135). Three score far worse: -253.63, -308.68 and -244.69. So the mean, -166.1,
+# is below the tutorial's, while the median, -125.0, is a little above it. The next section
+# traces the spread to the episodes' start states.
 
 # %% [markdown]
 # ## One agent, many scores: the start state decides
 #
-# This same agent (seed 0, trained by notebook 05) is tested elsewhere in the project
-# too, on other start states: `make train` plays 5 test episodes with environment seeds
-# 10 000-10 004 (the README shows a mean of -99.75), and the README's learning table uses
-# 10 episodes, seeds 10 000-10 009 (-112.4 for seed 0). Here it scored -167.6 on seeds
-# 100-109. The policy is the same in all three; only the start states differ. Pendulum
+# This same agent (seed 0, trained by notebook 05) is tested elsewhere in the project too, on
+# other start states: `make train` plays 5 test episodes with environment seeds 10 000-10 004,
+# and the README's learning table uses 10 episodes, seeds 10 000-10 009 (its seed-0 row). On
+# this machine's CPU `make train`, `benchmarks/learning.py` and notebook 05 train seed 0 to the
+# same policy, so the cell below, replaying those test sets, gives the README's figures
+# exactly: -99.13 and -110.76, against -166.1 here. Only the start states differ. Pendulum
 # starts each episode at an angle drawn uniformly from $[-\pi, \pi]$ and an angular velocity
-# from $[-1, 1]$ rad/s. To see how much the start decides, the cell below replays those
-# test sets and plays 100 more noise-free episodes (seeds 0-99), and keeps each one's start
-# angle, start velocity and return.
+# from $[-1, 1]$ rad/s. To see how much the start decides, the cell also plays 100 more
+# noise-free episodes (seeds 0-99) and keeps each one's start angle, start velocity and return.
 
 # %%
 def start_state(seed):
@@ -146,6 +146,22 @@ for low, high in ((0, 0.5), (0.5, 1.5), (1.5, 2.5), (2.5, np.pi)):
         print(f"  start |angle| in [{low:.1f}, {high:.1f}) rad: {inside.sum():3d} episodes, "
               f"returns {sweep_returns[inside].min():8.1f} to {sweep_returns[inside].max():7.1f}")
 
+# %% [markdown]
+# The same starts grouped the other way round, by the level of their return, with the
+# start angles each level covers; then the three small test sets episode by episode.
+
+# %%
+LEVELS = {"caught at once (above -20)": (-20, 0), "one swing (-200 to -20)": (-200, -20),
+          "long swing-up (below -200)": (-np.inf, -200)}
+for name, (low, high) in LEVELS.items():
+    inside = (sweep_returns > low) & (sweep_returns <= high)
+    if inside.any():
+        print(f"{name:<28} {inside.sum():3d} starts, |angle| {far[inside].min():.2f} to {far[inside].max():.2f} rad, "
+              f"returns {sweep_returns[inside].min():7.1f} to {sweep_returns[inside].max():6.1f}")
+for name, (first, returns) in test_sets.items():
+    episodes = ", ".join(f"{start_angle(first + i):+.2f} rad: {r:.2f}" for i, r in enumerate(returns))
+    print(f"\n{name}\n  {episodes}")
+
 # %%
 fig, ax = plt.subplots(figsize=(8, 4), dpi=90)
 points = ax.scatter(sweep_starts[:, 0], sweep_returns, c=sweep_starts[:, 1], cmap="coolwarm", vmin=-1, vmax=1,
@@ -166,27 +182,27 @@ ax.legend(fontsize=8, loc="lower center")
 plt.show()
 
 # %% [markdown]
-# The return is set almost entirely by the start angle, and it comes in levels:
+# The return is set almost entirely by the start angle, and it comes in three levels (grouped
+# above the plot):
 #
-# * **about -2 to -5**: starts within about 0.6 rad of upright that the agent catches at
-#   once, without a swing-up. Not every start that close is caught; some land in the
-#   next level;
-# * **about -115 to -135**: most starts, from near upright out to about 2.2 rad on
-#   either side (and one of this notebook's test starts at -2.6 rad), with one swing
-#   before the pendulum is held; this is the level of the tutorial's five test results;
-# * **about -230 to -365**: starts nearer hanging down, which need a longer swing-up:
-#   every start of the 100 beyond 2.5 rad, and some from about 2.2 rad on (between about
-#   2.2 and 2.6 rad both levels occur); the worst, -363.5, starts almost exactly at $\pm\pi$.
+# * **-2.7 to -0.2**: 12 starts, all within 0.51 rad of upright, which the agent catches at
+#   once, without a swing. Not every start that close is caught: from 0.26 rad on, some land
+#   in the next level;
+# * **-130.8 to -113.2**, the level of the tutorial's five test results: 64 starts, from 0.26
+#   out to 2.17 rad on either side, with one swing before the pendulum is held;
+# * **-358.5 to -227.9**: the 24 starts from 2.21 rad out to 3.13 rad, nearer hanging down,
+#   which need a longer swing-up. Between 2.17 and 2.21 rad the agent switches from one
+#   swing to the longer one; no start of the 100 falls in between.
 #
-# The three test sets differ only in how many of their few starts fall in each level.
-# This notebook's seeds 100-109 drew three starts near hanging down (the three low squares:
-# -247.60, -248.65 and -313.36), so their mean is -167.6. The README's ten (diamonds) hold
-# one near hanging down (about -246) and one near upright (about -2), hence -112.4;
-# `make train`'s five are the first five of those ten, which include the near-upright one
-# (-2.28) but not the near-hanging one, hence -99.75. Over the 100 starts of seeds 0-99 the
-# same agent averages -143.1 (median -127.2). A mean over 5 or 10 test episodes therefore
-# says as much about the draw of start states as about the policy: to compare two agents,
-# test them on the same start states, and on many.
+# The three test sets differ only in how many of their few starts fall in each level. This
+# notebook's seeds 100-109 drew three starts beyond 2.21 rad (the three low squares:
+# -253.63 at +2.79 rad, -308.68 at +3.03 and -244.69 at +2.24), so their mean is -166.1. The
+# README's ten (diamonds) hold one such start (-243.77 at -2.26 rad) and two near upright
+# (-0.32 and -0.42), hence -110.76; `make train`'s five are the first five of those ten, with
+# the near-upright -0.32 but not the long swing-up, hence -99.13. Over the 100 starts of
+# seeds 0-99 the same agent averages -141.2 (median -125.7). A mean over 5 or 10 test
+# episodes therefore says as much about the draw of start states as about the policy: to
+# compare two agents, test them on the same start states, and on many.
 
 # %% [markdown]
 # ## Watching one episode
@@ -290,26 +306,41 @@ if first_up is not None:
         print(f"reward per step before: {swinging.min():.2f} to {swinging.max():.2f} (mean {swinging.mean():.2f}); "
               f"after: {holding.min():.2f} to {holding.max():.2f} (mean {holding.mean():.3f})")
 print(f"steps at the torque bound (|torque| > 1.99): {(np.abs(torque) > 1.99).sum()} of {len(torque)}")
+rewards = episode["rewards"]
+dips = [i for i in range(1, len(rewards) - 1) if rewards[i] < -9 and rewards[i] <= rewards[i - 1] and rewards[i] <= rewards[i + 1]]
+# Pendulum's reward for a step, from the state before it: -(theta^2 + 0.1 * thetadot^2 + 0.001 * torque^2)
+formula = -(angle[:-1] ** 2 + 0.1 * episode["states"][:-1, 2] ** 2 + 0.001 * torque**2)
+print(f"reward = -(theta^2 + 0.1 thetadot^2 + 0.001 torque^2): largest difference from the episode's "
+      f"rewards {np.abs(formula - rewards).max():.0e}")
+print("lowest rewards of each pass through the bottom:", ", ".join(f"{rewards[i]:.1f} (step {i})" for i in dips))
+tops = [i for i in range(1, first_up or len(rewards) - 1) if rewards[i] >= rewards[i - 1] and rewards[i] >= rewards[i + 1]]
+print(f"reward at the start {rewards[0]:.1f}; highest between the passes:",
+      ", ".join(f"{rewards[i]:.1f} (step {i}, angle {angle[i]:+.2f} rad)" for i in tops))
+print(f"last 50 steps: angle {angle[-50:].min():+.3f} to {angle[-50:].max():+.3f} rad, "
+      f"torque {torque[-50:].min():+.2f} to {torque[-50:].max():+.2f}")
 
 # %% [markdown]
 # What the plots show for this episode (start +2.87 rad, almost hanging down):
 #
-# * **Pumping energy.** The torque alone (at most 2 N·m) cannot lift the pendulum
-#   straight up, and the agent does not try. It pushes one way, lets the pendulum swing
-#   through the bottom (the angle jumps between $+\pi$ and $-\pi$ there) up to about -1.8 rad on
-#   the other side, then pushes the other way during the swing back, with the torque near
-#   its bounds. On the second swing the pendulum goes over the top: it is within 0.1 rad
-#   of upright after 55 steps (2.75 s). The reward shows the cost: it starts at about -8,
-#   falls to -10.4 and -12.9 each time the pendulum passes the bottom with speed, rises to
-#   about -3 at the top of the first swing, and averages -5.2 per step until the pendulum
-#   is up; from then on it is about -0.01 per step.
-# * **Holding.** From then on 98 % of the steps stay within 0.1 rad of upright; the angle
-#   settles slightly to the positive side of 0 rather than exactly on it. The torque
-#   does not settle to a small constant: it switches from step to step between +2 and
-#   values from about -1 to -2 (mean $\lvert\text{torque}\rvert$ 1.54 after reaching the top, against 1.78 before). The policy
-#   behaves like a bang-bang controller that chatters, and Pendulum's small torque penalty
-#   ($0.001 \cdot \text{torque}^2$) makes that cheap. A smoother controller would score a little better;
-#   notebook 08's maps show where the policy's switching line runs.
+# * **Pumping energy.** The torque alone (at most 2 N·m) cannot lift the pendulum straight
+#   up, and the agent does not try. It pushes one way, lets the pendulum swing through the
+#   bottom (the angle jumps between $+\pi$ and $-\pi$ there, at steps 13 and 33) and up to
+#   -1.65 rad on the other side, and pushes the other way on the swing back, with the torque
+#   at a bound on 22 of the 200 steps and chattering between its lower bound and small
+#   positive values before it settles. After the second pass through the bottom the pendulum
+#   rises to upright: it is within 0.1 rad after 67 steps (3.35 s). The reward shows the
+#   cost: it starts at -8.2, falls to -10.6 and -13.3 as the pendulum passes the bottom with
+#   speed, rises to -2.7 at the top of the first swing, and averages -4.40 per step until the
+#   pendulum is up.
+# * **Holding.** From then on every step stays within 0.1 rad of upright. The torque
+#   settles (mean $\lvert\text{torque}\rvert$ 0.18 after reaching the top, against 1.40
+#   before) to a constant -0.16 over the last 50 steps, and the pendulum rests at +0.033 rad,
+#   not exactly upright: at that angle gravity's pull ($15 \sin\theta$ in gymnasium's
+#   dynamics) and the torque ($3 \cdot$ torque) cancel. Holding there costs -0.002 per step
+#   on average, because the reward, $-(\theta^2 + 0.1\,\dot\theta^2 + 0.001\,\text{torque}^2)$
+#   (checked against the episode's rewards above), charges a small angle and a small torque
+#   almost nothing: nothing pushes the policy to hold at exactly 0. Notebook 08's maps show
+#   the policy over every state.
 
 # %%
 env.close()

@@ -124,28 +124,31 @@ for name, state in STATES.items():
               f"{q.min():8.2f} {q.max():8.2f} {q.max() - q.min():8.2f}")
 
 # %% [markdown]
-# **Before training** (top row) the three curves are nearly straight lines falling from
-# 0.23-0.32 at action -2 to about 0 at +2, with values that say nothing about Pendulum:
-# every $Q$ is between -0.01 and 0.32 (the table's min Q and max Q), about the same for all
-# states. The actor's actions (0.19, 0.11,
-# -0.01) sit in the middle, not at the curves' maximum (-2 for all three).
+# **Before training** (top row) the three curves fall almost straight from their highest
+# value at action -2 (0.32, 0.23 and 0.29, the table's max Q) to about 0 at +2 (min Q 0.02,
+# 0.02 and -0.01): values that say nothing about Pendulum, about the same for all states. The
+# actor's actions (0.19, 0.11, -0.01) sit in the middle, not at the curves' maximum (-2 for
+# all three).
 #
-# **After training** (bottom row) the levels tell the states apart: $Q$ is about -247
-# hanging down and still, -98 sideways and +7 upright and still, the order of how much
-# work (and negative reward) lies ahead. The curves' shapes differ too:
+# **After training** (bottom row) the levels tell the states apart: the actor's action is
+# worth -240.03 hanging down and still, -97.35 sideways and +1.64 upright and still, the
+# order of how much work (and negative reward) lies ahead. Along one curve $Q$ changes far
+# less, and the shapes differ:
 #
-# * hanging down, $Q$ is highest at -2 and falls by 13 towards 0 and positive torques; the
-#   actor picks -2.00, the curve's maximum (a full push to start a swing);
-# * sideways, $Q$ peaks near +0.46; the actor picks +1.43, which the critic values 0.9 lower
-#   than its peak. The actor follows the critic's gradient and has not caught up with the
-#   critic's maximum everywhere;
-# * upright, the whole curve spans only 0.41 and the actor's +2.00 is within 0.05 of
-#   the curve's top, so the critic barely distinguishes the torques there.
+# * hanging down, $Q$ is highest at -2 and falls by 7.71 to its lowest at a small positive
+#   torque, then climbs part of the way back towards +2; the actor picks -2.00, the curve's
+#   maximum (a full push to start a swing);
+# * sideways, $Q$ rises with the torque to its top at +1.22, a span of only 0.37; the actor
+#   picks -0.27, which the critic values lower than its top (-97.35 against -97.21). The
+#   actor follows the critic's gradient and has not reached the critic's maximum everywhere;
+# * upright, the curve is flat from -1.90 to just short of +2 and drops only at the ends
+#   (range 0.39); the actor's +0.53 sits on the flat part at 1.64, the curve's top to two
+#   decimals, so the critic barely distinguishes the torques there.
 #
 # One more thing the numbers show: Pendulum's rewards are never positive, so the true value
-# of every state is at most 0, yet the critic gives the upright state +7. The trained
-# critic overestimates, here by at least 7; overestimation is a known weakness of DDPG's
-# critic (TD3 was designed to reduce it).
+# of every state is at most 0, yet the critic gives the upright state +1.64 (and a state on
+# the grid below +3.8). The trained critic overestimates, here by at least that much;
+# overestimation is a known weakness of DDPG's critic (TD3 was designed to reduce it).
 
 # %% [markdown]
 # ## Maps of the policy and its value over the state space
@@ -215,29 +218,33 @@ print("lower half (|θ| > π/2), share of states where the torque has the sign o
 
 # %% [markdown]
 # **Before training** the policy map is a smooth, almost uniform wash of small positive
-# torques (range -0.01 to 1.30) and the value map is close to 0 everywhere (0 to 0.9): the
+# torques (range -0.01 to 1.30) and the value map is close to 0 everywhere (up to 0.9): the
 # untrained networks encode nothing about the pendulum.
 #
 # **After training**, read from the plots and the numbers above:
 #
-# * **The policy is mostly bang-bang.** 66 % of the grid's states get a torque within 0.1
+# * **The policy is mostly bang-bang.** 74 % of the grid's states get a torque within 0.1
 #   of $\pm 2$; the map is red and blue regions with sharp edges between them.
 # * **Near upright it brakes the motion.** Around $\theta = 0$ a boundary runs diagonally
-#   through the origin: above it (spinning with $\dot\theta > 0$) the torque is -2, below it +2. For
-#   $\lvert\theta\rvert < 0.5$ the torque's correlation with $\dot\theta$ is -0.85 while with $\theta$ it is only -0.15, so
-#   close to the top the policy mainly pushes against the angular velocity. The line
-#   passes very near $(\theta, \dot\theta) = (0, 0)$, which is why the still, upright state of the curves
-#   above gets +2 and why the torque chatters in notebook 06's episode.
-# * **In the lower half it pumps energy.** For $\lvert\theta\rvert > \pi/2$, 68 % of the states get a torque
-#   with the same sign as $\dot\theta$: the agent pushes along the motion and the swings grow, as in
-#   notebook 06's episode. It is not the rule everywhere: at high speeds parts of the lower
-#   half get the opposite sign.
+#   past the origin: above it (spinning with $\dot\theta > 0$) the torque is -2, below it +2.
+#   For $\lvert\theta\rvert < 0.5$ the torque's correlation with $\dot\theta$ is -0.87 while
+#   with $\theta$ it is only -0.14, so close to the top the policy mainly pushes against the
+#   angular velocity. Beside the origin the boundary opens into a pale patch of small
+#   torques, where the still, upright state lies (+0.53 in the table above): there the
+#   policy does not switch between the bounds, which is why
+#   [notebook 06's episode](06_testing_agent.ipynb) ends holding a small, steady torque.
+# * **In the lower half it pumps energy.** For $\lvert\theta\rvert > \pi/2$, 73 % of the
+#   states get a torque with the same sign as $\dot\theta$: the agent pushes along the
+#   motion and the swings grow, as in notebook 06's episode. It is not the rule everywhere:
+#   at high speeds parts of the lower half get the opposite sign.
 # * **The value map has a bright diagonal band** through the upright state, from
-#   ($\theta < 0$, $\dot\theta > 0$) to ($\theta > 0$, $\dot\theta < 0$): states moving *towards* upright are worth almost as
-#   much as being there. The darkest regions are near hanging down with little speed
-#   ($\theta = \pm\pi$, $\dot\theta \approx 0$), about -250, the states that need the longest swing-up. The highest
-#   value on the grid is at $\theta = +0.37$, $\dot\theta = -0.67$, on the band, not exactly at upright, and
-#   the positive maximum (+8.1) is the overestimation seen in the curves.
+#   ($\theta < 0$, $\dot\theta > 0$) to ($\theta > 0$, $\dot\theta < 0$): states moving
+#   *towards* upright are worth almost as much as being there. The darkest regions are near
+#   hanging down with little speed ($\theta = \pm\pi$, $\dot\theta \approx 0$: -240.0 when
+#   still; the grid's lowest is -269.6), the states that need the longest swing-up. The
+#   highest value on the grid is at $\theta = -0.42$, $\dot\theta = +0.80$, on the band,
+#   not exactly at upright, and that positive maximum (+3.8) is the overestimation seen in
+#   the curves.
 #
 # One agent, one seed: another run would draw its switching lines differently; the
 # pattern of braking near the top and pumping below is what to look for.
