@@ -1,10 +1,13 @@
 """Independent runs side by side: one worker process per core, each on one core and one thread.
 
-A gradient step of these small networks gains little from a second core (XLA's matrix
-products are too small to split well), so two runs pinned to one core each do nearly
-twice the work of the same two runs one after the other; ``benchmarks/parallel_runs.py``
-measures it. Each worker runs TensorFlow on ``threads`` intra-op threads (one by default),
-and a serial run through this module (``workers=1``) runs in such a worker too: on CPUs
+Two runs pinned to one core each do nearly twice the work of the same two runs one after
+the other on one core. Whether they also beat one run at a time on all the cores depends on
+the step: a tutorial-sized step of one small batch gains little from a second thread, a
+compiled loop of larger batches gains about as much as a second worker would;
+``benchmarks/parallel_runs.py`` measures it.
+
+Each worker runs TensorFlow on ``threads`` intra-op threads (one by default), and a serial
+run through this module (``workers=1``) runs in such a worker too: on CPUs
 where the thread count changes a run's digits (``ddpg_tf.threads``) a seed then gives the
 same numbers whichever worker ran it, in whichever order.
 
