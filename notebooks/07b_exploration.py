@@ -49,7 +49,9 @@
 
 # %%
 import ddpg_tf  # first: importing it hides TensorFlow's start-up log lines
+import json
 import time
+from pathlib import Path
 
 import gymnasium as gym
 import matplotlib.pyplot as plt
@@ -79,9 +81,9 @@ paths = {"Gaussian": np.array([gaussian.sample()[0] for _ in range(600)]),
 figure, (left, right) = plt.subplots(1, 2, figsize=(12, 3.6))
 for name, path in paths.items():
     left.plot(path, label=name, linewidth=0.9)
-    right.plot(np.convolve(path, np.ones(50) / 50, mode="valid"), label=name)
+    right.plot(np.arange(49, len(path)), np.convolve(path, np.ones(50) / 50, mode="valid"), label=name)
 left.set_title("the noise at each step (sigma = 0.5)", fontsize=10)
-right.set_title("mean of the last 50 steps' noise", fontsize=10)
+right.set_title("mean of the last 50 steps' noise (from step 49 on)", fontsize=10)
 for ax in (left, right):
     ax.axhline(0, color="black", linewidth=0.6)
     ax.set_xlabel("step")
@@ -113,6 +115,33 @@ for name, path in paths.items():
 # reached 0.70, five times the Gaussian's. (Its spread is smaller than the Gaussian's over
 # these 600 steps because it starts at 0 and grows slowly, about $\sigma \sqrt{t\,\Delta t}$
 # at first.)
+#
+# That last point matters for any comparison of the two: at the same $\sigma$ they are not
+# the same size. Over the first $t$ steps after a reset the OU value's variance follows
+# $v_{t+1} = (1 - \theta \Delta t)^2 v_t + \sigma^2 \Delta t$ from $v_0 = 0$; averaged over
+# a whole 999-step MountainCar episode, and checked against the package's own process on
+# 200 episodes:
+
+# %%
+# NBVAL_CHECK_OUTPUT
+def ou_rms(stddev, steps, theta=0.15, dt=1e-2):
+    """Root mean square of the OU value over ``steps`` steps after a reset, from its variance recursion."""
+    variance, total = 0.0, 0.0
+    for _ in range(steps):
+        variance = (1 - theta * dt) ** 2 * variance + stddev**2 * dt
+        total += variance
+    return float(np.sqrt(total / steps))
+
+
+OU_RMS = round(ou_rms(0.5, 999), 2)
+process = OrnsteinUhlenbeckNoise(1, stddev=0.5, seed=1)
+squares = []
+for _ in range(200):
+    process.reset()
+    squares.append(np.mean([process.sample()[0] ** 2 for _ in range(999)]))
+print(f"OU noise, sigma 0.5, over a 999-step episode: RMS {ou_rms(0.5, 999):.3f} from the recursion, "
+      f"{np.sqrt(np.mean(squares)):.2f} over 200 sampled episodes")
+print(f"Gaussian noise, sigma 0.5: RMS 0.5 at every step; the control in section 3 uses sigma {OU_RMS}")
 
 # %% [markdown]
 # ## 2. How far the car gets while it explores
@@ -175,6 +204,11 @@ for kind in ("none", "Gaussian", "OU", "uniform random"):
 # gradient steps every 50 environment steps (as many updates as one per step), runs
 # noise-free evaluation episodes during training, and ends with 10 noise-free test
 # episodes from start states it never saw (`ddpg_tf.evaluation.train_and_test`).
+#
+# On the mountain car a control joins them: Gaussian noise as large as OU's over an
+# episode (`sigma` = `OU_RMS`, above), with and without warm-up, 3 seeds: 6 more runs. If OU
+# wins there only because it is larger, this Gaussian should do as well; if it wins
+# because its pushes last, it should not.
 
 # %%
 TASKS = {
@@ -185,11 +219,21 @@ TASKS = {
 }
 NOISES = {"none": {"noise_stddev": 0.0}, "Gaussian": {"noise_type": "gaussian"}, "OU": {"noise_type": "ou"}}
 NOISES = budget(NOISES, {"OU": NOISES["OU"]})  # quick mode (tests): one run per task, the same code
+CONTROL = "Gaussian, OU's RMS"  # the mountain car only: Gaussian noise as large as OU's over an episode
+if not is_quick():
+    NOISES[CONTROL] = {"noise_type": "gaussian", "noise_stddev": OU_RMS}
 WARMUPS = budget(["no warm-up", "warm-up"], ["warm-up"])
 SEEDS = budget([0, 1, 2], [0])
 TEST_EPISODES = budget(10, 1)
 SETTINGS = {"tasks": TASKS, "noises": NOISES, "seeds": SEEDS, "test_episodes": TEST_EPISODES}
-KEYS = [f"{task}|{noise}|{warmup}|{seed}" for task in TASKS for noise in NOISES for warmup in WARMUPS
+
+
+def noises_for(task):
+    """The noises a task is run with: the control on the mountain car only."""
+    return [noise for noise in NOISES if noise != CONTROL or task == "MountainCarContinuous-v0"]
+
+
+KEYS = [f"{task}|{noise}|{warmup}|{seed}" for task in TASKS for noise in noises_for(task) for warmup in WARMUPS
         for seed in SEEDS]
 
 
@@ -228,28 +272,58 @@ def curves(task, noise, warmup):
     return grid[covered] / 1000, values[:, covered]
 
 
+NOISE_STYLES = {"none": ("C0", "-"), "Gaussian": ("C1", "-"), "OU": ("C2", "-"), CONTROL: ("C3", "--")}
+ZOOM = {"Pendulum-v1": (0.5, 60)}  # a second row: from half-way through, the y range the curves span there
+
+
+def draw(ax, task, warmup, start=0.0):
+    lows, highs = [], []
+    for noise in noises_for(task):
+        steps, values = curves(task, noise, warmup)
+        late = steps >= start * TASKS[task]["steps"] / 1000
+        colour, style = NOISE_STYLES[noise]
+        ax.plot(steps[late], values.mean(axis=0)[late], style, color=colour, label=f"noise: {noise}")
+        ax.fill_between(steps[late], values.min(axis=0)[late], values.max(axis=0)[late], color=colour, alpha=0.15)
+        lows.append(values.min(axis=0)[late].min())
+        highs.append(values.max(axis=0)[late].max())
+    if warmup == "warm-up" and start == 0.0:
+        ax.axvline(TASKS[task]["warmup_steps"] / 1000, color="grey", linestyle=":", label="end of warm-up")
+    ax.set_xlabel("environment steps (thousands)")
+    ax.grid(alpha=0.3)
+    return min(lows), max(highs)
+
+
 for task in TASKS:
-    figure, axes = plt.subplots(1, len(WARMUPS), figsize=(6 * len(WARMUPS), 3.8), sharey=True, squeeze=False)
-    axes = axes[0]
-    for ax, warmup in zip(axes, WARMUPS):
-        for noise in NOISES:
-            steps, values = curves(task, noise, warmup)
-            ax.plot(steps, values.mean(axis=0), label=f"noise: {noise}")
-            ax.fill_between(steps, values.min(axis=0), values.max(axis=0), alpha=0.15)
-        if warmup == "warm-up":
-            ax.axvline(TASKS[task]["warmup_steps"] / 1000, color="grey", linestyle=":", label="end of warm-up")
-        ax.set_title(f"{warmup}", fontsize=10)
-        ax.set_xlabel("environment steps (thousands)")
-        ax.grid(alpha=0.3)
-    axes[0].set_ylabel("noise-free evaluation return")
-    axes[0].legend(fontsize=8)
+    rows = 2 if task in ZOOM else 1
+    figure, axes = plt.subplots(rows, len(WARMUPS), figsize=(6 * len(WARMUPS), 3.8 * rows), squeeze=False)
+    for column, warmup in enumerate(WARMUPS):
+        draw(axes[0][column], task, warmup)
+        axes[0][column].set_title(warmup, fontsize=10)
+        axes[0][column].legend(fontsize=8)
+    if task in ZOOM:
+        start, margin = ZOOM[task]
+        spans = [draw(axes[1][column], task, warmup, start) for column, warmup in enumerate(WARMUPS)]
+        for column, warmup in enumerate(WARMUPS):
+            axes[1][column].set_ylim(min(s[0] for s in spans) - margin, max(s[1] for s in spans) + margin)
+            axes[1][column].set_title(f"{warmup}: the second half, zoomed", fontsize=10)
+    for row in axes:
+        row[0].set_ylabel("noise-free evaluation return")
+        for ax in row[1:]:
+            ax.sharey(row[0])
     figure.suptitle(f"{task}: exploration compared ({len(SEEDS)} seeds, mean and range)", fontsize=11)
     figure.tight_layout()
     plt.show()
 
 # %% [markdown]
-# On the mountain car with warm-up, the "none" and "Gaussian" lines lie on top of each other
-# at 0 (the orange hides the blue): every one of those six runs ends standing still.
+# On Pendulum the three kinds of noise end inside one another's seed ranges, with or without
+# warm-up (the zoomed second halves). With warm-up the three lines start from one point:
+# during the 2 000 warm-up steps the actions are uniform random whatever the noise, so the
+# three runs of a seed fill the same replay buffer and make the same updates until the
+# warm-up ends. On the mountain car the flat lines at 0 are Gaussian noise, the control
+# (red, dashed, on top) and, with warm-up, no noise, all on top of one another; without
+# warm-up no noise's flat line at about -33 is the mean of one seed at -99.9 and two at 0.
+# Only OU's band ever leaves 0, and its mean wanders because its seeds reach the flag at
+# different times or not at all.
 
 # %% [markdown]
 # ## 5. Final test returns
@@ -261,54 +335,114 @@ for task in TASKS:
 # %%
 for task in TASKS:
     print(f"{task} ({TASKS[task]['steps']:,} steps per run)")
-    print(f"  {'noise':8s} | {'warm-up':10s} | test return, mean ± std | per seed {'':13s} | training s/run")
-    for noise in NOISES:
+    print(f"  {'noise':18s} | {'warm-up':10s} | test return, mean ± std | per seed {'':13s} | training s/run")
+    for noise in noises_for(task):
         for warmup in WARMUPS:
             chosen = [runs[f"{task}|{noise}|{warmup}|{seed}"] for seed in SEEDS]
             means = np.array([np.mean(r["test"]) for r in chosen])
             per_seed = ", ".join(f"{m:.1f}" for m in means)
-            print(f"  {noise:8s} | {warmup:10s} | {means.mean():8.1f} ± {means.std():5.1f}{'':8s} | "
+            print(f"  {noise:18s} | {warmup:10s} | {means.mean():8.1f} ± {means.std():5.1f}{'':8s} | "
                   f"{per_seed:21s} | {np.mean([r['seconds'] for r in chosen]):.0f}")
+
+# %% [markdown]
+# The comparisons section 6 draws, computed from the same runs: what the warm-up changed for
+# each (noise, seed) pair; where each run's evaluations stood just after the warm-up; on the
+# mountain car, when each run first evaluated at the flag and how often it fell back; and
+# the three OU runs without warm-up beside the README's MountainCar benchmark
+# (`benchmarks/results/environments.json`, the same settings and seeds).
+
+# %%
+def test_mean(task, noise, warmup, seed):
+    return float(np.mean(runs[f"{task}|{noise}|{warmup}|{seed}"]["test"]))
+
+
+if len(WARMUPS) == 2:
+    for task in TASKS:
+        gains = [test_mean(task, noise, "warm-up", seed) - test_mean(task, noise, "no warm-up", seed)
+                 for noise in noises_for(task) for seed in SEEDS]
+        print(f"{task}: the warm-up changed the test return of the {len(gains)} (noise, seed) pairs by "
+              f"{min(gains):+.1f} to {max(gains):+.1f}; higher on {sum(g > 0 for g in gains)}")
+
+for task in TASKS:
+    end = TASKS[task]["warmup_steps"]
+    print(f"\n{task}: each seed's first evaluation from step {end:,} on (the end of the warm-up)")
+    for noise in noises_for(task):
+        for warmup in WARMUPS:
+            firsts = [next((e for e in runs[f"{task}|{noise}|{warmup}|{seed}"]["evaluations"] if e["steps"] >= end),
+                           None) for seed in SEEDS]
+            print(f"  {noise:18s} | {warmup:10s} | "
+                  + ", ".join(f"{e['mean']:.1f} at {e['steps']:,}" for e in firsts if e is not None))
+
+FLAG = 50  # above 50 the car reached the flag (+100, less what the pushes cost)
+task = "MountainCarContinuous-v0"
+print(f"\n{task}: each seed's first evaluation above {FLAG} (at the flag), and how many after it fell below")
+for noise in noises_for(task):
+    for warmup in WARMUPS:
+        cells = []
+        for seed in SEEDS:
+            means = [(e["steps"], e["mean"]) for e in runs[f"{task}|{noise}|{warmup}|{seed}"]["evaluations"]]
+            first = next((i for i, (_, mean) in enumerate(means) if mean > FLAG), None)
+            if first is None:
+                cells.append(f"seed {seed}: never")
+            else:
+                later = [mean for _, mean in means[first:]]
+                cells.append(f"seed {seed}: at {means[first][0]:,}, {sum(m <= FLAG for m in later)} of {len(later)} below")
+        print(f"  {noise:18s} | {warmup:10s} | " + "; ".join(cells))
+
+benchmark = json.loads(Path("../benchmarks/results/environments.json").read_text())
+stored = {run["seed"]: run["test_mean"] for run in benchmark["runs"]
+          if run["env"] == task and run["algorithm"] == "DDPG"}
+if "no warm-up" in WARMUPS:
+    print(f"\nOU without warm-up, test per seed: here "
+          + ", ".join(f"{test_mean(task, 'OU', 'no warm-up', seed):.2f}" for seed in SEEDS)
+          + f"; the README's benchmark ({benchmark['machine']}): " + ", ".join(f"{stored[seed]:.2f}" for seed in SEEDS))
 
 # %% [markdown]
 # ## 6. What the runs show
 #
-# From the 36 runs above (3 seeds each; 20 000 steps per run on Pendulum, 39 to 56 s each,
-# and 50 000 on the mountain car, 98 to 132 s each; 3138 s in all, one run at a time on the
-# 2-core CPU machine):
+# From the 42 runs above (3 seeds each; 20 000 steps per run on Pendulum, 37 to 54 s each,
+# and 50 000 on the mountain car, 79 to 120 s each; 3530 s in all, one run at a time, alone
+# on the 2-core AMD EPYC):
 #
-# - **On the mountain car, the kind of noise decides everything.** Only Ornstein-Uhlenbeck
-#   noise learned reliably: with warm-up it reached the flag on every seed (test 91.2 ±
-#   1.5; per seed 92.9, 91.6, 89.2), its mean evaluation climbing from
-#   about 14 000 steps on. Gaussian noise of the same scale never did, on any seed, with or
-#   without warm-up: all six runs test at 0.0 to -0.1, a car that has learned to stand
-#   still, since every push $a$ costs $0.1\,a^2$ and it never saw the +100. Section 1
-#   shows why: a push held for hundreds of steps rocks the car up the slopes, pushes that
-#   change direction every step cancel out.
-# - **OU without warm-up was unstable.** It reached the flag on two seeds (92.0, 63.4) while
-#   the third ended at -99.9, the cost of pushing at full force for all 999 steps without
-#   arriving; its evaluation curve rises and falls more than once. These are the same
-#   three runs as the README's MountainCar benchmark (same settings and seeds), and they
-#   test the same to the digit. With 10 000 steps of random warm-up first, all three seeds
-#   held on to the flag. Why the warm-up steadies it is not measured here; a plausible
-#   account is that 10 episodes of varied actions teach the critic the cost of pushing and
-#   the shape of the valley before the actor starts to follow it.
-# - **No noise at all got lucky once.** Without noise and without warm-up, seed 0 reached
-#   the flag (93.6): its untrained actor's own drifting actions happened to carry the car far
-#   enough. Seeds 1 and 2, and all three with warm-up, stand still. One seed of six is luck,
-#   not a method.
-# - **On Pendulum, exploration barely matters.** All six settings end within the seed
-#   spread: from -143.2 ± 11.7 (no noise) to -122.9 ± 9.2 (no noise, with warm-up). OU noise
-#   cost nothing measurable here (-134.1 ± 10.4 against Gaussian's -139.7 ± 10.6), nor did
-#   it help: Pendulum's reward is dense, every state says how far from upright the pendulum
-#   is, and even the actor's own changing actions explore enough (notebook 07 found the same
-#   without noise). The one consistent effect is the warm-up: it raised the test return on
-#   each of the 9 (noise, seed) pairs, by 2 to 40, and the agents evaluated after the
-#   2 000 warm-up steps already scored about -400, where those without had about -900 to
-#   -1200 at the same point. Three seeds per setting are too few to call 2 to 40 points more
-#   than a tendency.
+# - **On the mountain car, only OU noise ever reached the flag**, and only on half of its
+#   runs: without warm-up seeds 0 and 1 (test 88.0 and 93.3), with warm-up seed 1 (87.4).
+#   Gaussian noise never did, on any seed, with or without warm-up: all six runs test at
+#   -0.2 to -0.0, a car that has learned to stand still, since every push $a$ costs
+#   $0.1\,a^2$ and it never saw the +100.
+# - **Not because OU's noise is larger.** Over an episode OU at $\sigma = 0.5$ has an RMS of
+#   0.755 (section 1), half as large again as the Gaussian's 0.5. The control, Gaussian noise
+#   with $\sigma = 0.76$, is as large as OU, and its six runs stand still too (-0.1 to -0.0).
+#   What OU has and the Gaussian lacks is persistence: section 1's 340 steps on one side of
+#   zero, a push held long enough to rock the car up the slopes, where pushes that change
+#   direction every step cancel out.
+# - **OU is unreliable here, and the warm-up did not steady it.** Without warm-up seed 1
+#   first evaluated at the flag at 10 113 steps and stayed there (5 of its 50 later
+#   evaluations below 50), seed 0 got there only at 39 346, and seed 2 never: it tests at
+#   -99.9, the cost of pushing at full force for all 999 steps without arriving. With 10 000
+#   steps of random warm-up only seed 1 got there (at 23 000 steps; 2 of 33 later
+#   evaluations below), while seeds 0 and 2 stand still (-1.4 and -5.5). One seed of three
+#   against two of three is what three seeds cannot tell apart: these runs say nothing
+#   either way about whether warm-up helps OU on this task.
+# - **The same seeds on another CPU.** OU without warm-up is the README's MountainCar
+#   benchmark, same settings and seeds, which was run on an Intel machine: there the seeds
+#   test 91.98, 63.41 and -99.90, here 87.95, 93.25 and -99.90. A seed takes another path on
+#   another CPU (the README's "Which digits you will see"); which seeds reach the flag, and
+#   when, is as much a matter of that path as of the settings.
+# - **No noise never reached the flag.** Without noise and without warm-up seed 0 pushes at
+#   full force all episode (-99.9); the other five runs stand still.
+# - **On Pendulum, exploration barely matters.** All six settings end within the seeds'
+#   spread: from -136.2 ± 11.3 (no noise) to -122.4 ± 9.9 (no noise, with warm-up). OU noise
+#   cost nothing measurable here (-132.5 ± 4.3 against Gaussian's -132.4 ± 14.5), nor did it
+#   help: Pendulum's reward is dense, every state says how far from upright the pendulum is,
+#   and even the actor's own changing actions explore enough (notebook 07 found the same
+#   without noise). The warm-up's effect is the most consistent one: it raised the test
+#   return on 8 of the 9 (noise, seed) pairs (the changes run from -7.5 to +18.1), and at the
+#   end of its 2 000 steps the agents already evaluated at -462.3 to -369.3, where those
+#   without warm-up were at -1419.4 to -349.8 at the same point. With three seeds per
+#   setting, and spreads (the population std of the seeds' means) as large as the
+#   differences, that is a tendency, not a finding.
 #
 # The lesson carries over: exploration noise is a model of how an action should be held.
 # Where a reward is far away and must be reached by a sustained push, temporally correlated
-# noise (OU) is what finds it; where every step's reward points the way, the kind of noise
-# hardly matters.
+# noise (OU) is what finds it, and even then not on every seed at this budget; where every
+# step's reward points the way, the kind of noise hardly matters.
