@@ -50,7 +50,6 @@
 # %%
 import ddpg_tf  # first: importing it hides TensorFlow's start-up log lines
 import json
-import time
 from pathlib import Path
 
 import gymnasium as gym
