@@ -324,14 +324,14 @@ print(f"last 50 steps: angle {angle[-50:].min():+.3f} to {angle[-50:].max():+.3f
 #
 # * **Pumping energy.** The torque alone (at most 2 N·m) cannot lift the pendulum straight
 #   up, and the agent does not try. It pushes one way, lets the pendulum swing through the
-#   bottom (the angle jumps between $+\pi$ and $-\pi$ there, at steps 13 and 33) and up to
-#   -1.65 rad on the other side, and pushes the other way on the swing back, with the torque
-#   at a bound on 22 of the 200 steps and chattering between its lower bound and small
-#   positive values before it settles. After the second pass through the bottom the pendulum
-#   rises to upright: it is within 0.1 rad after 67 steps (3.35 s). The reward shows the
-#   cost: it starts at -8.2, falls to -10.6 and -13.3 as the pendulum passes the bottom with
-#   speed, rises to -2.7 at the top of the first swing, and averages -4.40 per step until the
-#   pendulum is up.
+#   bottom (the angle jumps between $+\pi$ and $-\pi$ there) and up to -1.65 rad on the
+#   other side, and pushes the other way on the swing back, with the torque at a bound on
+#   22 of the 200 steps and chattering between its lower bound and small positive values
+#   before it settles. After the second pass through the bottom the pendulum rises to
+#   upright: it is within 0.1 rad after 67 steps (3.35 s). The reward shows the cost: it
+#   starts at -8.2, falls to -10.6 and -13.3 (steps 13 and 33) as the pendulum passes the
+#   bottom with speed, rises to -2.7 at the top of the first swing, and averages -4.40 per
+#   step until the pendulum is up.
 # * **Holding.** From then on every step stays within 0.1 rad of upright. The torque
 #   settles (mean $\lvert\text{torque}\rvert$ 0.18 after reaching the top, against 1.40
 #   before) to a constant -0.16 over the last 50 steps, and the pendulum rests at +0.033 rad,
