@@ -231,8 +231,9 @@ print("lower half (|θ| > π/2), share of states where the torque has the sign o
 #   with $\theta$ it is only -0.14, so close to the top the policy mainly pushes against the
 #   angular velocity. Beside the origin the boundary opens into a pale patch of small
 #   torques, where the still, upright state lies (+0.53 in the table above): there the
-#   policy does not switch between the bounds, which is why
-#   [notebook 06's episode](06_testing_agent.ipynb) ends holding a small, steady torque.
+#   policy changes smoothly instead of switching between the bounds, and
+#   [notebook 06's episode](06_testing_agent.ipynb) ends in that patch, holding a small,
+#   steady torque.
 # * **In the lower half it pumps energy.** For $\lvert\theta\rvert > \pi/2$, 73 % of the
 #   states get a torque with the same sign as $\dot\theta$: the agent pushes along the
 #   motion and the swings grow, as in notebook 06's episode. It is not the rule everywhere:
