@@ -415,19 +415,19 @@ if "no warm-up" in WARMUPS:
 #   zero, a push held long enough to rock the car up the slopes, where pushes that change
 #   direction every step cancel out.
 # - **OU is unreliable here, and the warm-up did not steady it.** Without warm-up seed 1
-#   first evaluated at the flag at 10 113 steps and stayed there (5 of its 50 later
+#   first evaluated at the flag at 10 113 steps and mostly stayed there (5 of its 50 later
 #   evaluations below 50), seed 0 got there only at 39 346, and seed 2 never: it tests at
 #   -99.9, the cost of pushing at full force for all 999 steps without arriving. With 10 000
 #   steps of random warm-up only seed 1 got there (at 23 000 steps; 2 of 33 later
-#   evaluations below), while seeds 0 and 2 stand still (-1.4 and -5.5). One seed of three
-#   against two of three is what three seeds cannot tell apart: these runs say nothing
-#   either way about whether warm-up helps OU on this task.
+#   evaluations below), while seeds 0 and 2 never reach it (-1.4 and -5.5). One seed of three
+#   against two of three is what three seeds cannot tell apart: these runs cannot say
+#   whether warm-up helps OU on this task.
 # - **The same seeds on another CPU.** OU without warm-up is the README's MountainCar
 #   benchmark, same settings and seeds, which was run on an Intel machine: there the seeds
 #   test 91.98, 63.41 and -99.90, here 87.95, 93.25 and -99.90. A seed takes another path on
 #   another CPU (the README's "Which digits you will see"); which seeds reach the flag, and
 #   when, is as much a matter of that path as of the settings.
-# - **No noise never reached the flag.** Without noise and without warm-up seed 0 pushes at
+# - **Without noise the car never reached the flag.** Without warm-up seed 0 pushes at
 #   full force all episode (-99.9); the other five runs stand still.
 # - **On Pendulum, exploration barely matters.** All six settings end within the seeds'
 #   spread: from -136.2 ± 11.3 (no noise) to -122.4 ± 9.9 (no noise, with warm-up). OU noise
@@ -436,8 +436,9 @@ if "no warm-up" in WARMUPS:
 #   and even the actor's own changing actions explore enough (notebook 07 found the same
 #   without noise). The warm-up's effect is the most consistent one: it raised the test
 #   return on 8 of the 9 (noise, seed) pairs (the changes run from -7.5 to +18.1), and at the
-#   end of its 2 000 steps the agents already evaluated at -462.3 to -369.3, where those
-#   without warm-up were at -1419.4 to -349.8 at the same point. With three seeds per
+#   end of its 2 000 steps the agents already evaluated at -462.3 to -369.3, where eight of
+#   the nine runs without it were at -1419.4 to -804.2 at the same point (the ninth at
+#   -349.8). With three seeds per
 #   setting, and spreads (the population std of the seeds' means) as large as the
 #   differences, that is a tendency, not a finding.
 #
