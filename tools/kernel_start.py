@@ -4,10 +4,11 @@ Under ``make test`` (``pytest -n 2``) both workers start a notebook kernel at th
 jupyter_client chooses a kernel's five TCP ports by binding and releasing them, and the kernel
 binds them again a moment later, so two kernels started together can race for a port; a kernel
 that loses dies before it answers. A fresh-clone CI run once lost every cell of one notebook
-that way ("Kernel died before replying to kernel_info"), and nothing said why, because nbval
-sends the kernel's stderr to /dev/null. Here each start holds a lock file (outside the
-repository) until the kernel has answered, the kernel's stderr goes to a temporary file, and a
-kernel that dies while starting is started once more, with a warning that quotes what it wrote.
+to "Kernel died before replying to kernel_info", and nothing said why (such a race is one
+candidate), because nbval sends the kernel's stderr to /dev/null. Here each start holds a lock
+file (outside the repository) until the kernel has answered, the kernel's stderr goes to a
+temporary file, and a kernel that dies while starting is started once more, with a warning
+that quotes what it wrote.
 A second death fails the notebook with that text.
 """
 
