@@ -414,10 +414,11 @@ for name in names:
           f"{over_seeds:36s} | {zoo.mean:7.1f} ± {zoo.std:5.1f} | {minutes}")
 print("threads per run:", sorted({(run["preset"], run["machine"]["threads"]) for run in published}))
 SOLVED = {preset(name).env_id: gym.spec(preset(name).env_id).reward_threshold for name in names}  # None: no line
-print("\nTest episodes per seed: median, and how many scored the task's solved line (gymnasium's reward_threshold:")
+print("\nTest episodes per seed: median, how many scored the task's solved line (gymnasium's reward_threshold:")
 print(", ".join(f"{env_id} {line}" for env_id, line in SOLVED.items() if line is not None) + "; on LunarLander a "
-      "landing) or more; the evaluations (5 episodes each)")
-print("over the last 100 000 steps, and the lowest after the first evaluation at the line")
+      "landing) or more, lowest to highest;")
+print("the evaluations (5 episodes each) over the last 100 000 steps, and the lowest after the first evaluation at")
+print("the line (the highest, for a run that never reached it)")
 for run in published:
     line = SOLVED[preset(run["preset"]).env_id]
     if line is not None:
@@ -425,10 +426,12 @@ for run in published:
         evaluations = run["evaluations"]
         late = [e["mean"] for e in evaluations if e["steps"] >= run["train_settings"]["max_total_steps"] - 100_000]
         first = next((i for i, e in enumerate(evaluations) if e["mean"] >= line), None)
+        best = max(evaluations, key=lambda e: e["mean"])
         after = (f"lowest after the first at {line} (step {evaluations[first]['steps']:,}): "
-                 f"{min(e['mean'] for e in evaluations[first:]):6.1f}" if first is not None else f"none at {line}")
+                 f"{min(e['mean'] for e in evaluations[first:]):6.1f}" if first is not None else
+                 f"none at {line}, the highest {best['mean']:.1f} (step {best['steps']:,})")
         print(f"  {run['preset']} seed {run['seed']}: median {np.median(tests):6.1f}, {int((tests >= line).sum())} of "
-              f"{len(tests)} at {line} or more, lowest {tests.min():6.1f}; last 100 000 steps "
+              f"{len(tests)} at {line} or more, {tests.min():6.1f} to {tests.max():5.1f}; last 100 000 steps "
               f"{min(late):5.1f} to {max(late):5.1f}; {after}")
 
 # %%
@@ -475,21 +478,26 @@ plt.show()
 # reasons these runs do not isolate (what differs from Stable-Baselines3 is listed in
 # `benchmarks/README.md`).
 #
-# On BipedalWalker, at the zoo's 1 000 000 steps, the first run made so far, TD3's seed 0,
-# walks: 309.3 ± 1.0 over its 100 test episodes (median 309.2, all 100 at 300 or more,
-# the lowest 306.0), beside the zoo's 306.0 ± 56.9. Its evaluations were far less steady
-# than that test: above 200 within the first 200 000 steps, they first reached 300 at
-# 689,521 steps and still fell to -115.5 after that, and only its last 100 000 steps stay
-# between 306.8 and 310.7 (the figure). A walker that has learnt to walk can still fall
-# over for a whole evaluation; a test at another point of the run could have caught a
-# fall. DDPG's three seeds and TD3's other two (about an hour each) are still to be run
-# (`benchmarks/published_budgets.py` resumes them from their checkpoints), so this task
-# says nothing yet about DDPG against TD3.
+# On BipedalWalker, at the zoo's 1 000 000 steps, seed 0 of each algorithm has run so far.
+# TD3's walks: 309.3 ± 1.0 over its 100 test episodes (median 309.2, all 100 at 300 or
+# more, the lowest 306.0), beside the zoo's 306.0 ± 56.9. Its evaluations were far less
+# steady than that test: above 200 within the first 200 000 steps, they first reached 300
+# at 689,521 steps and still fell to -115.5 after that, and only its last 100 000 steps
+# stay between 306.8 and 310.7 (the figure). A walker that has learnt to walk can still
+# fall over for a whole evaluation; a test at another point of the run could have caught a
+# fall. DDPG's seed 0 does not walk: -173.4 ± 18.4 over its 100 test episodes (median
+# -183.1, every one between -186.8 and -136.1), far below the zoo's 197.5 ± 141.6. It
+# found a gait only for moments: three evaluation spikes in the figure, the highest 246.7
+# at step 574,177, each gone by the next evaluation, and its last 100 000 steps evaluate
+# between -203.8 and -107.0. On this seed, then, TD3 walks and DDPG does not, at the same
+# settings and budget; one seed each says nothing about how often that holds. DDPG's
+# seeds 1 and 2 and TD3's seeds 1 and 2 (an hour or more each) are still to run.
 #
 # The Pendulum runs ran two side by side, one thread each; the LunarLander and
 # BipedalWalker runs one at a time on two threads (DDPG's LunarLander seed 0 and TD3's
 # seed 1 were stopped once and resumed from their checkpoints; their times count the work
-# kept).
+# kept). DDPG's BipedalWalker seed 0 trained for 69.5 minutes, TD3's for 58.4 (the
+# minutes per run above).
 #
 # ## 6. The trained agents' bias, measured as the TD3 paper does
 #
@@ -527,10 +535,13 @@ for record in final_bias:
 # overrate by more than DDPG's. On BipedalWalker TD3's seed 0 underrates a little, like its
 # LunarLander runs: its critics say 6.8 where the policy collects 9.0 (-2.2), and its
 # smoothed policy collects 7.7, a gap of +1.3 that is built in; the critic is below even
-# that. Its two critics agree to the first decimal at these states. DDPG's BipedalWalker
-# critics are still to be measured, after their runs. One measurement per run, at its
-# end, from start states only; notebook 10 follows the bias through training and at
-# replayed states.
+# that. Its two critics agree to the first decimal at these states. DDPG's seed 0 has the
+# largest bias of all these runs: its critic says 39.6 where its policy, which does not
+# walk, collects -11.0 (+50.7), and 39.6 is far above even what TD3's walking policy
+# collects from the same 20 start states (9.0). A critic that wrong hands its actor a wrong
+# gradient to climb; this run shows the two together, not which one caused the other. One
+# measurement per run, at its end, from start states only; notebook 10 follows the bias
+# through training and at replayed states.
 #
 #
 # ## References
