@@ -28,8 +28,8 @@
 #    and does TD3 remove it there too?
 # 2. **Does TD3 score better** than DDPG at the same budget on Pendulum, LunarLander and
 #    BipedalWalker, and how do both compare with the published rl-baselines3-zoo figures?
-#    Sections 1 to 4 answer it at this package's budgets and settings; section 5 with the
-#    zoo's own settings and budgets.
+#    Sections 1 to 4 answer it at this package's budgets and settings; sections 5 and 6 with
+#    the zoo's own settings and budgets, and section 7 draws the chapter's conclusion.
 #
 # **Terms used below** (from notebooks 04 and 10): the *bias* at a start state $s_0$ is the
 # critic's estimate $Q(s_0, \mu(s_0))$ minus the discounted return $\sum_t \gamma^t r_t$ that the
@@ -543,6 +543,31 @@ for record in final_bias:
 # measurement per run, at its end, from start states only; notebook 10 follows the bias
 # through training and at replayed states.
 #
+# ## 7. What this chapter concludes
+#
+# At the zoo's budgets and settings (sections 5 and 6), from the runs made so far:
+#
+# - **Where TD3 wins.** On LunarLander TD3's three seeds test at 199.2 ± 30.4, level with
+#   the zoo's TD3 (207.5 ± 67.6), and DDPG's at 146.1 ± 41.0, short of the zoo's DDPG
+#   (230.2 ± 92.4). On BipedalWalker, seed 0 of each, TD3 walks (309.3) and DDPG does not
+#   (-173.4).
+# - **Where it does not.** On Pendulum every seed of both tests between -139.6 and -136.0:
+#   TD3's changes neither help nor hurt on the easy task.
+# - **Why, as far as these runs can tell.** TD3 wins where DDPG's critic is most wrong about
+#   its own policy: +25.8 to +33.6 on LunarLander and +50.7 on BipedalWalker, against TD3's
+#   -10.2 to -2.2 on the same two tasks. On Pendulum both critics overrate by about as much
+#   (DDPG +11.1 to +12.3, TD3 +10.0 to +10.7), and the returns tie. That is the TD3 paper's
+#   account: an actor that climbs an overrating critic is led towards actions whose value is
+#   the critic's error. These runs show the large bias and the poorer policy together, on
+#   three tasks with one measurement per run at its end; they do not show that one causes
+#   the other. Notebook 10, which adds TD3's changes one at a time and each alone, is this
+#   course's closest look at the cause.
+# - **What it costs.** TD3's LunarLander runs trained for 22.0, 20.6 and 23.3 minutes, DDPG's
+#   for 14.2, 21.8 and 19.0, one at a time on the same two cores (the minutes per run above).
+#   The two BipedalWalker runs were made in different sittings, so their times (58.4 and 69.5
+#   minutes) compare the sittings' machines as much as the algorithms.
+# - **Still to run.** Seeds 1 and 2 of both algorithms on BipedalWalker: until then, the
+#   walker's result is one seed each.
 #
 # ## References
 #
