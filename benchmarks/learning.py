@@ -28,18 +28,10 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 import gymnasium as gym  # noqa: E402
 import numpy as np  # noqa: E402
+from machine import cpu_model  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
 from ddpg_tf import make_agent, moving_average, test_agent, train  # noqa: E402
-
-
-def cpu_model() -> str:
-    """The CPU's model name (the same seed gives the same digits only on the same model and library versions)."""
-    try:
-        lines = Path("/proc/cpuinfo").read_text().splitlines()
-    except OSError:
-        return platform.processor() or "unknown"
-    return next((line.split(":", 1)[1].strip() for line in lines if line.startswith("model name")), "unknown")
 
 
 def run_seed(seed: int, episodes: int, test_episodes: int, update_every: int,

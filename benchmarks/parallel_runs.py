@@ -43,7 +43,7 @@ def main() -> None:
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1])
     parser.add_argument("--json", type=Path, default=Path(__file__).resolve().parent / "results" / "parallel_runs.json")
     args = parser.parse_args()
-    from learning import cpu_model
+    from machine import cpu_model
 
     jobs = [{"name": args.preset, "seed": seed, "test_episodes": 10} for seed in args.seeds]
     cores = len(os.sched_getaffinity(0))

@@ -45,7 +45,7 @@ def result_path(name: str, seed: int) -> Path:
 
 def run_one(name: str, seed: int, test_episodes: int, total_steps: int | None = None) -> dict[str, Any]:
     """One seed of one preset, resumed from its checkpoint if it has one (runs in a worker)."""
-    from learning import cpu_model
+    from machine import cpu_model
 
     import tensorflow as tf
     from ddpg_tf.threads import intra_op_threads

@@ -43,7 +43,7 @@ import tensorflow as tf  # noqa: E402
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from filled_agent import filled_agent  # noqa: E402
-from learning import cpu_model  # noqa: E402
+from machine import cpu_model  # noqa: E402
 from step_breakdown import arithmetic, matmul_rate  # noqa: E402
 from tutorial_reference import ReferenceAgent, reference_train  # noqa: E402
 

@@ -22,7 +22,6 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import platform
 import statistics
 import subprocess
 import sys
@@ -88,16 +87,6 @@ def child(extra_env: dict[str, str], determinism: bool, jit: bool, threads: int 
     if result.returncode != 0:
         return {"error": result.stderr[-1500:]}
     return json.loads(result.stdout.strip().splitlines()[-1])
-
-
-def cpu_model() -> str:
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or platform.machine()
 
 
 def digits(names: list[str]) -> list[dict]:
@@ -173,6 +162,7 @@ def main() -> None:
               f"x{row['one_per_call_time_ratio']:.3f} (1 per call) of the baseline's", flush=True)  # fmt: skip
     if args.json:
         import tensorflow as tf
+        from machine import cpu_model
 
         args.json.parent.mkdir(parents=True, exist_ok=True)
         machine = {"cpu": cpu_model(), "cores": len(os.sched_getaffinity(0)), "tensorflow": tf.__version__}
