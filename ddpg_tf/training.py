@@ -154,7 +154,7 @@ class Checkpointer(Callback):
                  verbose: bool = True, rewards: Sequence[float] = (), total_steps: int = 0,
                  env: Any = None) -> None:  # fmt: skip
         self.agent, self.folder, self.every, self.num_episodes = agent, folder, every, num_episodes
-        self.env = env  # its random generators are saved too, so that a resumed run goes on as it would have
+        self.env = env  # its random generators are saved too (Box2D's physics world cannot be: see train)
         self.verbose = verbose
         self.progress: dict[str, Any] = {"rewards": list(rewards), "total_steps": total_steps}  # where it starts
         self.saved = len(rewards)  # episodes in the checkpoint on disk
@@ -259,7 +259,12 @@ def train(
         episodes, after the last one and on Ctrl-C.
     :param resume: continue from the checkpoint in ``checkpoint_dir`` (if there is one); the
         returned history then includes the earlier episodes. The checkpoint holds the
-        environment's random generators too, so the run goes on as it would have.
+        environment's random generators too, so the run goes on as it would have, digit for
+        digit, where the environment's state is its generators (Pendulum, MuJoCo). Box2D's
+        tasks (LunarLander, BipedalWalker) keep one physics world across resets, whose
+        internal order no checkpoint can hold: there a resumed run goes on from the same
+        agent, buffer and generators but its physics, and so its numbers, drift from the
+        uninterrupted run's within a few episodes.
     :param eval_every: every this many training episodes, run ``eval_episodes``
         noise-free episodes (see ``Evaluation``); ``None``: no evaluation.
     :param eval_episodes: episodes per evaluation.

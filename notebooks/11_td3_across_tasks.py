@@ -496,8 +496,9 @@ plt.show()
 # The Pendulum runs ran two side by side, one thread each; the LunarLander and
 # BipedalWalker runs one at a time on two threads (DDPG's LunarLander seed 0 and TD3's
 # seed 1 were stopped once and resumed from their checkpoints; their times count the work
-# kept). DDPG's BipedalWalker seed 0 trained for 69.5 minutes, TD3's for 58.4 (the
-# minutes per run above).
+# kept, and a run of theirs from scratch gives other numbers, since Box2D's physics world
+# is not in a checkpoint: `benchmarks/README.md` has the details). DDPG's BipedalWalker
+# seed 0 trained for 69.5 minutes, TD3's for 58.4 (the minutes per run above).
 #
 # ## 6. The trained agents' bias, measured as the TD3 paper does
 #
