@@ -264,7 +264,8 @@ def train(
         tasks (LunarLander, BipedalWalker) keep one physics world across resets, whose
         internal order no checkpoint can hold: there a resumed run goes on from the same
         agent, buffer and generators but its physics, and so its numbers, drift from the
-        uninterrupted run's within a few episodes.
+        uninterrupted run's within a few episodes, unless both run in
+        ``ddpg_tf.fresh_physics.FreshPhysicsOnReset``.
     :param eval_every: every this many training episodes, run ``eval_episodes``
         noise-free episodes (see ``Evaluation``); ``None``: no evaluation.
     :param eval_episodes: episodes per evaluation.
