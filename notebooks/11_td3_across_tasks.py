@@ -564,9 +564,11 @@ for record in final_bias:
 #   the other. Notebook 10, which adds TD3's changes one at a time and each alone, is this
 #   course's closest look at the cause.
 # - **What it costs.** TD3's LunarLander runs trained for 22.0, 20.6 and 23.3 minutes, DDPG's
-#   for 14.2, 21.8 and 19.0, one at a time on the same two cores (the minutes per run above).
-#   The two BipedalWalker runs were made in different sittings, so their times (58.4 and 69.5
-#   minutes) compare the sittings' machines as much as the algorithms.
+#   for 14.2, 21.8 and 19.0 (the minutes per run above), each alone on two threads, some in
+#   different sittings and some beside short test runs (`benchmarks/README.md` says which):
+#   read them as rough. The two BipedalWalker runs were made in different sittings, so
+#   their times (58.4 and 69.5 minutes) compare the sittings' machines as much as the
+#   algorithms.
 # - **Still to run.** Seeds 1 and 2 of both algorithms on BipedalWalker: until then, the
 #   walker's result is one seed each.
 #
