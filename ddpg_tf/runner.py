@@ -23,6 +23,7 @@ from __future__ import annotations
 import multiprocessing
 import os
 import signal
+import threading
 from collections.abc import Callable, Mapping, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from typing import Any
@@ -32,10 +33,20 @@ from ddpg_tf.threads import schedulable_cpus
 Job = Mapping[str, Any]
 ResultCallback = Callable[[int, Any], None]
 
+# Set in a worker process once Ctrl-C has reached it. A job may turn the KeyboardInterrupt
+# into another error (raised inside library code that wraps it) and the worker would then
+# take the next queued job; with this the worker stops instead.
+_interrupted = threading.Event()
+
+
+def _on_interrupt(signum: int, frame: Any) -> None:
+    _interrupted.set()
+    raise KeyboardInterrupt
+
 
 def _start_worker(cores: Any, threads: int) -> None:
     """In a fresh worker, before TensorFlow loads: take one core of the queue, and the thread count."""
-    signal.signal(signal.SIGINT, signal.default_int_handler)  # Ctrl-C reaches the job (train checkpoints on it)
+    signal.signal(signal.SIGINT, _on_interrupt)  # Ctrl-C reaches the job (train checkpoints on it)
     core = cores.get()
     if core is not None and hasattr(os, "sched_setaffinity"):
         os.sched_setaffinity(0, {core})
@@ -48,9 +59,16 @@ def _start_worker(cores: Any, threads: int) -> None:
 def _call(function: Callable[..., Any], job: Job) -> dict[str, Any]:
     from ddpg_tf.threads import intra_op_threads
 
+    if _interrupted.is_set():  # a queued job after Ctrl-C: it never starts
+        os._exit(130)
     try:
         result = function(**job)
-    except KeyboardInterrupt:  # the job has stopped (train has checkpointed): the worker stops too
+    except BaseException as error:
+        # Stopped by Ctrl-C (train has checkpointed), whatever the error became: the worker stops too.
+        if _interrupted.is_set() or isinstance(error, KeyboardInterrupt):
+            os._exit(130)
+        raise
+    if _interrupted.is_set():  # the job finished although Ctrl-C came: stop all the same
         os._exit(130)
     return {"result": result, "pid": os.getpid(), "threads": intra_op_threads(),
             "cores": sorted(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else None}  # fmt: skip

@@ -87,3 +87,49 @@ def test_ctrl_c_stops_every_job_and_the_running_one_checkpoints(tmp_path):
     import json
 
     assert 1 <= len(json.loads(progress.read_text())["rewards"]) < 500
+
+
+WRAPPING_SCRIPT = """
+import signal, sys, time
+from pathlib import Path
+signal.signal(signal.SIGINT, signal.default_int_handler)
+from ddpg_tf.runner import run_jobs
+
+
+def wrapping_job(marker, seconds):
+    Path(marker).touch()
+    try:
+        time.sleep(seconds)
+    except KeyboardInterrupt as interrupt:  # as library code may do: the interrupt becomes another error
+        raise RuntimeError("wrapped") from interrupt
+
+
+if __name__ == "__main__":
+    jobs = [{"marker": sys.argv[1] + f"/job{i}", "seconds": 60} for i in range(3)]
+    try:
+        run_jobs(wrapping_job, jobs, workers=1)
+    except KeyboardInterrupt:
+        print("stopped")
+"""
+
+
+def test_ctrl_c_stops_the_worker_even_when_the_job_turns_it_into_another_error(tmp_path):
+    import signal
+    import subprocess
+    import sys
+    import time
+    from pathlib import Path
+
+    script = tmp_path / "run.py"
+    script.write_text(WRAPPING_SCRIPT)
+    root = Path(__file__).resolve().parent.parent
+    process = subprocess.Popen([sys.executable, str(script), str(tmp_path)], cwd=root, stdout=subprocess.PIPE,
+                               text=True, env={**os.environ, "PYTHONPATH": str(root)})  # fmt: skip
+    deadline = time.monotonic() + 120
+    while not (tmp_path / "job0").exists() and time.monotonic() < deadline:
+        time.sleep(0.2)
+    assert (tmp_path / "job0").exists(), "the first job never started"
+    process.send_signal(signal.SIGINT)
+    output, _ = process.communicate(timeout=300)
+    assert "stopped" in output
+    assert not (tmp_path / "job1").exists()  # the worker stopped rather than take the next job
