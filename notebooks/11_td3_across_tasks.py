@@ -478,27 +478,36 @@ plt.show()
 # reasons these runs do not isolate (what differs from Stable-Baselines3 is listed in
 # `benchmarks/README.md`).
 #
-# On BipedalWalker, at the zoo's 1 000 000 steps, seed 0 of each algorithm has run so far.
-# TD3's walks: 309.3 ± 1.0 over its 100 test episodes (median 309.2, all 100 at 300 or
-# more, the lowest 306.0), beside the zoo's 306.0 ± 56.9. Its evaluations were far less
-# steady than that test: above 200 within the first 200 000 steps, they first reached 300
-# at 689,521 steps and still fell to -115.5 after that, and only its last 100 000 steps
-# stay between 306.8 and 310.7 (the figure). A walker that has learnt to walk can still
-# fall over for a whole evaluation; a test at another point of the run could have caught a
-# fall. DDPG's seed 0 does not walk: -173.4 ± 18.4 over its 100 test episodes (median
-# -183.1, every one between -186.8 and -136.1), far below the zoo's 197.5 ± 141.6. It
-# found a gait only for moments: three evaluation spikes in the figure, the highest 246.7
-# at step 574,177, each gone by the next evaluation, and its last 100 000 steps evaluate
-# between -203.8 and -107.0. On this seed, then, TD3 walks and DDPG does not, at the same
-# settings and budget; one seed each says nothing about how often that holds. DDPG's
-# seeds 1 and 2 and TD3's seeds 1 and 2 (an hour or more each) are still to run.
+# On BipedalWalker, at the zoo's 1 000 000 steps, DDPG's three seeds and TD3's seed 0 have
+# run so far. TD3's seed 0 walks: 309.3 ± 1.0 over its 100 test episodes (median 309.2, all
+# 100 at 300 or more, the lowest 306.0), beside the zoo's 306.0 ± 56.9. Its evaluations were
+# far less steady than that test: above 200 within the first 200 000 steps, they first
+# reached 300 at 689,521 steps and still fell to -115.5 after that, and only its last
+# 100 000 steps stay between 306.8 and 310.7 (the figure). A walker that has learnt to walk
+# can still fall over for a whole evaluation; a test at another point of the run could have
+# caught a fall.
 #
-# The Pendulum runs ran two side by side, one thread each; the LunarLander and
-# BipedalWalker runs one at a time on two threads (DDPG's LunarLander seed 0 and TD3's
-# seed 1 were stopped once and resumed from their checkpoints; their times count the work
-# kept, and a run of theirs from scratch gives other numbers, since Box2D's physics world
-# is not in a checkpoint: `benchmarks/README.md` has the details). DDPG's BipedalWalker
-# seed 0 trained for 69.5 minutes, TD3's for 58.4 (the minutes per run above).
+# None of DDPG's three seeds walks at the end: they test at -173.4 ± 18.4, -125.3 ± 20.0 and
+# 42.4 ± 141.6, -85.5 ± 113.3 over the seeds, far below the zoo's 197.5 ± 141.6, and not
+# one of their 300 test episodes reaches 300. Each found a gait for a while: the highest
+# evaluations were 246.7, 295.2 and 237.0 (steps 574,177, 602,057 and 755,836), each gone
+# by the next evaluation, and over the last 100 000 steps the seeds
+# evaluate between -203.8 and -107.0, -149.1 and 142.6, and -156.1 and 54.4. Seeds 0 and 1
+# end on a policy that does not walk in any test episode (highest -136.1 and -86.8). Seed 2
+# ends on one that walks from some start states and falls from others: its test episodes
+# run from -116.1 to 278.6 around a median of 7.4, hence its ± of 141.6, as wide as the
+# zoo's. So on the one seed TD3 has run it walks, and on three seeds DDPG does not, at the
+# same settings and budget; TD3's seeds 1 and 2 (an hour and a half or more each) are
+# still to run before the two can be compared over seeds.
+#
+# The Pendulum runs ran two side by side, one thread each; the LunarLander runs and
+# BipedalWalker's seeds 0 one at a time on two threads (DDPG's LunarLander seed 0 and
+# TD3's seed 1 were stopped once and resumed from their checkpoints; their times count the
+# work kept, and a run of theirs from scratch gives other numbers, since Box2D's physics
+# world is not in a checkpoint: `benchmarks/README.md` has the details). DDPG's
+# BipedalWalker seeds 1 and 2 ran side by side, one core and one thread each (the threads
+# per run above), uninterrupted. DDPG's BipedalWalker seed 0 trained for 69.5 minutes,
+# TD3's for 58.4, DDPG's seeds 1 and 2 for 107.3 and 104.0 (the minutes per run above).
 #
 # ## 6. The trained agents' bias, measured as the TD3 paper does
 #
@@ -539,10 +548,13 @@ for record in final_bias:
 # that. Its two critics agree to the first decimal at these states. DDPG's seed 0 has the
 # largest bias of all these runs: its critic says 39.6 where its policy, which does not
 # walk, collects -11.0 (+50.7), and 39.6 is far above even what TD3's walking policy
-# collects from the same 20 start states (9.0). A critic that wrong hands its actor a wrong
-# gradient to climb; this run shows the two together, not which one caused the other. One
-# measurement per run, at its end, from start states only; notebook 10 follows the bias
-# through training and at replayed states.
+# collects from the same 20 start states (9.0). Seed 1's critic says 32.1 against -15.0
+# (+47.1), seed 2's 10.8 against -7.8 (+18.7): the seed whose policy walks from some start
+# states (section 5) overrates least, and the three biases fall in the reverse order of the
+# three test means. A critic that wrong hands its actor a wrong gradient to climb; three
+# seeds show the two together, not which one caused the other. One measurement per run, at
+# its end, from start states only; notebook 10 follows the bias through training and at
+# replayed states.
 #
 # ## 7. What this chapter concludes
 #
@@ -550,27 +562,29 @@ for record in final_bias:
 #
 # - **Where TD3 wins.** On LunarLander TD3's three seeds test at 199.2 ± 30.4, level with
 #   the zoo's TD3 (207.5 ± 67.6), and DDPG's at 146.1 ± 41.0, short of the zoo's DDPG
-#   (230.2 ± 92.4). On BipedalWalker, seed 0 of each, TD3 walks (309.3) and DDPG does not
-#   (-173.4).
+#   (230.2 ± 92.4). On BipedalWalker TD3's seed 0 walks (309.3), and none of DDPG's three
+#   seeds does (-85.5 ± 113.3 over the seeds; the zoo's DDPG 197.5 ± 141.6).
 # - **Where it does not.** On Pendulum every seed of both tests between -139.6 and -136.0:
 #   TD3's changes neither help nor hurt on the easy task.
 # - **Why, as far as these runs can tell.** TD3 wins where DDPG's critic is most wrong about
-#   its own policy: +25.8 to +33.6 on LunarLander and +50.7 on BipedalWalker, against TD3's
-#   -10.2 to -2.2 on the same two tasks. On Pendulum both critics overrate by about as much
-#   (DDPG +11.1 to +12.3, TD3 +10.0 to +10.7), and the returns tie. That is the TD3 paper's
-#   account: an actor that climbs an overrating critic is led towards actions whose value is
-#   the critic's error. These runs show the large bias and the poorer policy together, on
-#   three tasks with one measurement per run at its end; they do not show that one causes
-#   the other. Notebook 10, which adds TD3's changes one at a time and each alone, is this
-#   course's closest look at the cause.
+#   its own policy: +25.8 to +33.6 on LunarLander and +18.7 to +50.7 on BipedalWalker,
+#   against TD3's -10.2 to -2.2 on the same two tasks; on BipedalWalker the DDPG seed that
+#   overrates least is the one that tests highest. On Pendulum both critics overrate by
+#   about as much (DDPG +11.1 to +12.3, TD3 +10.0 to +10.7), and the returns tie. That is
+#   the TD3 paper's account: an actor that climbs an overrating critic is led towards
+#   actions whose value is the critic's error. These runs show the large bias and the
+#   poorer policy together, on three tasks with one measurement per run at its end; they do
+#   not show that one causes the other. Notebook 10, which adds TD3's changes one at a time
+#   and each alone, is this course's closest look at the cause.
 # - **What it costs.** TD3's LunarLander runs trained for 22.0, 20.6 and 23.3 minutes, DDPG's
 #   for 14.2, 21.8 and 19.0 (the minutes per run above), each alone on two threads, some in
 #   different sittings and some beside short test runs (`benchmarks/README.md` says which):
-#   read them as rough. The two BipedalWalker runs were made in different sittings, so
-#   their times (58.4 and 69.5 minutes) compare the sittings' machines as much as the
-#   algorithms.
-# - **Still to run.** Seeds 1 and 2 of both algorithms on BipedalWalker: until then, the
-#   walker's result is one seed each.
+#   read them as rough. The BipedalWalker seeds 0 were made in different sittings, so their
+#   times (58.4 and 69.5 minutes) compare the sittings' machines as much as the
+#   algorithms; DDPG's seeds 1 and 2 took 107.3 and 104.0 minutes side by side on one thread
+#   each.
+# - **Still to run.** TD3's seeds 1 and 2 on BipedalWalker: until then, TD3's walker is one
+#   seed against DDPG's three.
 #
 # ## References
 #
