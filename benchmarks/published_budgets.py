@@ -102,7 +102,7 @@ def plot(runs: dict[str, list[dict[str, Any]]], path: Path) -> None:
     from matplotlib.ticker import FuncFormatter
 
     tasks = list(dict.fromkeys(name.split("-", 2)[2] for name in runs))
-    figure = Figure(figsize=(5.0 * len(tasks), 3.8), layout="constrained")
+    figure = Figure(figsize=(5.0 * len(tasks), 4.6), layout="constrained")
     colours = {"ddpg": "tab:blue", "td3": "tab:red"}
     for axes, task in zip(figure.subplots(1, len(tasks), squeeze=False)[0], tasks):
         for algorithm in ("ddpg", "td3"):
@@ -122,7 +122,7 @@ def plot(runs: dict[str, list[dict[str, Any]]], path: Path) -> None:
         axes.set_xlabel("environment steps")
         axes.xaxis.set_major_formatter(FuncFormatter(lambda x, _: f"{x / 1000:.0f}k"))
         axes.set_ylabel(f"mean return of {EVAL_EPISODES} noise-free episodes")
-        axes.legend(fontsize=7)
+        axes.legend(fontsize=7, ncol=2, loc="upper center", bbox_to_anchor=(0.5, -0.2))  # below: no curve hidden
     figure.savefig(path, dpi=110)
 
 
