@@ -63,29 +63,35 @@ if __name__ == "__main__":
 """
 
 
-def test_ctrl_c_stops_every_job_and_the_running_one_checkpoints(tmp_path):
+def _interrupt_once(tmp_path, script: str, started) -> str:
+    """Run ``script`` in a process of its own, send it Ctrl-C once ``started`` exists, return what it printed."""
     import signal
     import subprocess
     import sys
     import time
     from pathlib import Path
 
-    script = tmp_path / "run.py"
-    script.write_text(SCRIPT)
+    (tmp_path / "run.py").write_text(script)
     root = Path(__file__).resolve().parent.parent
-    process = subprocess.Popen([sys.executable, str(script), str(tmp_path)], cwd=root, stdout=subprocess.PIPE,
-                               text=True, env={**os.environ, "PYTHONPATH": str(root)})  # fmt: skip
-    progress = tmp_path / "seed0" / "latest" / "progress.json"
+    command = [sys.executable, str(tmp_path / "run.py"), str(tmp_path)]
+    process = subprocess.Popen(command, cwd=root, stdout=subprocess.PIPE, text=True,
+                               env={**os.environ, "PYTHONPATH": str(root)})  # fmt: skip
     deadline = time.monotonic() + 120
-    while not progress.exists() and time.monotonic() < deadline:
-        time.sleep(0.5)
-    assert progress.exists(), "the first job never checkpointed"
+    while not started.exists() and time.monotonic() < deadline:
+        time.sleep(0.2)
+    assert started.exists(), f"{started.name} never appeared"
     process.send_signal(signal.SIGINT)
     output, _ = process.communicate(timeout=300)  # a loaded 2-core machine: checkpointing and pool shutdown take time
-    assert "stopped" in output
-    assert not (tmp_path / "seed1").exists() and not (tmp_path / "seed2").exists()  # the queued jobs never started
+    return output
+
+
+def test_ctrl_c_stops_every_job_and_the_running_one_checkpoints(tmp_path):
     import json
 
+    progress = tmp_path / "seed0" / "latest" / "progress.json"
+    output = _interrupt_once(tmp_path, SCRIPT, started=progress)  # the first job has checkpointed
+    assert "stopped" in output
+    assert not (tmp_path / "seed1").exists() and not (tmp_path / "seed2").exists()  # the queued jobs never started
     assert 1 <= len(json.loads(progress.read_text())["rewards"]) < 500
 
 
@@ -114,22 +120,6 @@ if __name__ == "__main__":
 
 
 def test_ctrl_c_stops_the_worker_even_when_the_job_turns_it_into_another_error(tmp_path):
-    import signal
-    import subprocess
-    import sys
-    import time
-    from pathlib import Path
-
-    script = tmp_path / "run.py"
-    script.write_text(WRAPPING_SCRIPT)
-    root = Path(__file__).resolve().parent.parent
-    process = subprocess.Popen([sys.executable, str(script), str(tmp_path)], cwd=root, stdout=subprocess.PIPE,
-                               text=True, env={**os.environ, "PYTHONPATH": str(root)})  # fmt: skip
-    deadline = time.monotonic() + 120
-    while not (tmp_path / "job0").exists() and time.monotonic() < deadline:
-        time.sleep(0.2)
-    assert (tmp_path / "job0").exists(), "the first job never started"
-    process.send_signal(signal.SIGINT)
-    output, _ = process.communicate(timeout=300)
+    output = _interrupt_once(tmp_path, WRAPPING_SCRIPT, started=tmp_path / "job0")
     assert "stopped" in output
     assert not (tmp_path / "job1").exists()  # the worker stopped rather than take the next job
