@@ -63,13 +63,11 @@ def _call(function: Callable[..., Any], job: Job) -> dict[str, Any]:
         os._exit(130)
     try:
         result = function(**job)
-    except BaseException as error:
-        # Stopped by Ctrl-C (train has checkpointed), whatever the error became: the worker stops too.
-        if _interrupted.is_set() or isinstance(error, KeyboardInterrupt):
-            os._exit(130)
-        raise
-    if _interrupted.is_set():  # the job finished although Ctrl-C came: stop all the same
+    except KeyboardInterrupt:  # the job has stopped (train has checkpointed): the worker stops too
         os._exit(130)
+    finally:
+        if _interrupted.is_set():  # Ctrl-C came, whatever the job then raised or returned: stop too
+            os._exit(130)
     return {"result": result, "pid": os.getpid(), "threads": intra_op_threads(),
             "cores": sorted(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else None}  # fmt: skip
 

@@ -1,6 +1,7 @@
 """Independent runs side by side (``ddpg_tf.runner``): a seed's numbers whichever worker ran it."""
 
 import os
+from pathlib import Path
 
 import pytest
 
@@ -63,13 +64,12 @@ if __name__ == "__main__":
 """
 
 
-def _interrupt_once(tmp_path, script: str, started) -> str:
+def _interrupt_once(tmp_path: Path, script: str, started: Path) -> str:
     """Run ``script`` in a process of its own, send it Ctrl-C once ``started`` exists, return what it printed."""
     import signal
     import subprocess
     import sys
     import time
-    from pathlib import Path
 
     (tmp_path / "run.py").write_text(script)
     root = Path(__file__).resolve().parent.parent
@@ -79,7 +79,7 @@ def _interrupt_once(tmp_path, script: str, started) -> str:
     deadline = time.monotonic() + 120
     while not started.exists() and time.monotonic() < deadline:
         time.sleep(0.2)
-    assert started.exists(), f"{started.name} never appeared"
+    assert started.exists(), f"{started} never appeared"
     process.send_signal(signal.SIGINT)
     output, _ = process.communicate(timeout=300)  # a loaded 2-core machine: checkpointing and pool shutdown take time
     return output
