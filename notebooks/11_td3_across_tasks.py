@@ -416,7 +416,7 @@ print("threads per run:", sorted({(run["preset"], run["machine"]["threads"]) for
 SOLVED = {preset(name).env_id: gym.spec(preset(name).env_id).reward_threshold for name in names}  # None: no line
 print("\nTest episodes per seed: median, how many scored the task's solved line (gymnasium's reward_threshold:")
 print(", ".join(f"{env_id} {line}" for env_id, line in SOLVED.items() if line is not None) + "; on LunarLander a "
-      "landing) or more, lowest to highest;")
+      "landing) or more, how many scored below 0, lowest to highest;")
 print("the evaluations (5 episodes each) over the last 100 000 steps, and the lowest after the first evaluation at")
 print("the line (the highest, for a run that never reached it)")
 for run in published:
@@ -431,12 +431,13 @@ for run in published:
                  f"{min(e['mean'] for e in evaluations[first:]):6.1f}" if first is not None else
                  f"none at {line}, the highest {best['mean']:.1f} (step {best['steps']:,})")
         print(f"  {run['preset']} seed {run['seed']}: median {np.median(tests):6.1f}, {int((tests >= line).sum())} of "
-              f"{len(tests)} at {line} or more, {tests.min():6.1f} to {tests.max():5.1f}; last 100 000 steps "
+              f"{len(tests)} at {line} or more, {int((tests < 0).sum())} below 0, {tests.min():6.1f} to {tests.max():5.1f}; "
+              f"last 100 000 steps "
               f"{min(late):5.1f} to {max(late):5.1f}; {after}")
 
 # %%
 tasks = sorted({name.split("-", 2)[2] for name in names})
-figure, axes = plt.subplots(1, len(tasks), figsize=(5.5 * len(tasks), 3.8), squeeze=False)
+figure, axes = plt.subplots(1, len(tasks), figsize=(5.5 * len(tasks), 4.6), squeeze=False)
 for ax, task in zip(axes[0], tasks):
     for algorithm, color in (("ddpg", "C0"), ("td3", "C1")):
         mine = sorted((r for r in published if r["preset"] == f"zoo-{algorithm}-{task}"), key=lambda r: r["seed"])
@@ -449,13 +450,13 @@ for ax, task in zip(axes[0], tasks):
     ax.set_title(f"{task}: evaluations (thin lines: the zoo's figures)", fontsize=10)
     ax.set_xlabel("environment steps (thousands)")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=7, ncol=2, loc="upper center", bbox_to_anchor=(0.5, -0.2))
 axes[0][0].set_ylabel("evaluation return (5 noise-free episodes)")
 figure.tight_layout()
 plt.show()
 
 # %% [markdown]
-# **What these runs show so far.** On Pendulum, at the zoo's own budget and settings, DDPG
+# **What these runs show.** On Pendulum, at the zoo's own budget and settings, DDPG
 # and TD3 test alike: every seed between -139.6 and -136.0, above the zoo's -152.1 and
 # -151.9. The ± over 100 test episodes (85 to 90) is the spread over start states, as in
 # the zoo's figure, not a spread over seeds: the seeds' means lie within a few points of
@@ -478,14 +479,18 @@ plt.show()
 # reasons these runs do not isolate (what differs from Stable-Baselines3 is listed in
 # `benchmarks/README.md`).
 #
-# On BipedalWalker, at the zoo's 1 000 000 steps, DDPG's three seeds and TD3's seed 0 have
-# run so far. TD3's seed 0 walks: 309.3 ± 1.0 over its 100 test episodes (median 309.2, all
-# 100 at 300 or more, the lowest 306.0), beside the zoo's 306.0 ± 56.9. Its evaluations were
-# far less steady than that test: above 200 within the first 200 000 steps, they first
-# reached 300 at 689,521 steps and still fell to -115.5 after that, and only its last
-# 100 000 steps stay between 306.8 and 310.7 (the figure). A walker that has learnt to walk
-# can still fall over for a whole evaluation; a test at another point of the run could have
-# caught a fall.
+# On BipedalWalker, at the zoo's 1 000 000 steps, TD3 walks on all three seeds. They test
+# at 309.3 ± 1.0, 261.1 ± 147.2 and 303.5 ± 24.2 over their 100 test episodes, 291.3 ± 26.3
+# over the seeds, beside the zoo's 306.0 ± 56.9: a little below the zoo's mean and well
+# within its spread. Seed 0 scores 300 or more in all 100 test episodes (the lowest 306.0),
+# seed 2 in 98 (the lowest 128.7), and seed 1 in 85: its median, 323.0, is the highest of
+# the three, and its mean is pulled down by the other 15, each below 0 (down to -102.2):
+# falls. The evaluations were far less steady than the tests. Each seed first reached 300
+# at 689,521, 450,557 and 401,506 steps, and each dropped after that, to -115.5, 20.2 and
+# -96.8; seed 2's fall came within its last 100 000 steps (-96.8 to 309.2 there), while seed
+# 0's last 100 000 steps stay between 306.8 and 310.7 and seed 1's between 230.3 and 320.6
+# (the figure). A walker that has learnt to walk can still fall over for a whole
+# evaluation; a test at another point of the run could have caught a fall.
 #
 # None of DDPG's three seeds walks at the end: they test at -173.4 ± 18.4, -125.3 ± 20.0 and
 # 42.4 ± 141.6, -85.5 ± 113.3 over the seeds, far below the zoo's 197.5 ± 141.6, and not
@@ -496,9 +501,10 @@ plt.show()
 # end on a policy that does not walk in any test episode (highest -136.1 and -86.8). Seed 2
 # ends on one that walks from some start states and falls from others: its test episodes
 # run from -116.1 to 278.6 around a median of 7.4, hence its ± of 141.6, as wide as the
-# zoo's. So on the one seed TD3 has run it walks, and on three seeds DDPG does not, at the
-# same settings and budget; TD3's seeds 1 and 2 (an hour and a half or more each) are
-# still to run before the two can be compared over seeds.
+# zoo's. So at the same settings and budget TD3 walks and DDPG does not, on every seed:
+# TD3's lowest seed (261.1) tests far above DDPG's highest (42.4). Our TD3 is level with the
+# zoo's TD3; our DDPG is far below the zoo's DDPG, as on LunarLander, for reasons these runs
+# do not isolate.
 #
 # The Pendulum runs ran two side by side, one thread each; the LunarLander runs and
 # BipedalWalker's seeds 0 one at a time on two threads (DDPG's LunarLander seed 0 and
@@ -506,8 +512,9 @@ plt.show()
 # work kept, and a run of theirs from scratch gives other numbers, since Box2D's physics
 # world is not in a checkpoint: `benchmarks/README.md` has the details). DDPG's
 # BipedalWalker seeds 1 and 2 ran side by side, one core and one thread each (the threads
-# per run above), uninterrupted. DDPG's BipedalWalker seed 0 trained for 69.5 minutes,
-# TD3's for 58.4, DDPG's seeds 1 and 2 for 107.3 and 104.0 (the minutes per run above).
+# per run above), uninterrupted, and so did TD3's seeds 1 and 2, in a later sitting.
+# DDPG's BipedalWalker seed 0 trained for 69.5 minutes, TD3's for 58.4; DDPG's seeds 1 and
+# 2 for 107.3 and 104.0, TD3's for 90.7 and 90.1 (the minutes per run above).
 #
 # ## 6. The trained agents' bias, measured as the TD3 paper does
 #
@@ -542,13 +549,18 @@ for record in final_bias:
 # the truth. On Pendulum at the zoo's settings the two algorithms barely differ: DDPG +11.1 to
 # +12.3, TD3 +10.0 to +10.7, and TD3's smoothed policy collects 6.5 to 6.6 less than its
 # noise-free one, so against the policy its target teaches (bias plus gap), TD3's critics
-# overrate by more than DDPG's. On BipedalWalker TD3's seed 0 underrates a little, like its
-# LunarLander runs: its critics say 6.8 where the policy collects 9.0 (-2.2), and its
-# smoothed policy collects 7.7, a gap of +1.3 that is built in; the critic is below even
-# that. Its two critics agree to the first decimal at these states. DDPG's seed 0 has the
+# overrate by more than DDPG's. On BipedalWalker TD3's seeds 0 and 2 underrate a little,
+# like its LunarLander runs: their critics say 6.8 and 6.1 where their policies collect 9.0
+# and 7.6 (-2.2 and -1.5), and their smoothed policies collect 7.7 and 7.3 (gaps of +1.3
+# and +0.2, built in); the critics are below even that. Seed 1, the walker that tests
+# lowest of the three (section 5), collects -5.5 from these start states, though its
+# critics say 7.3, about what the other two seeds' critics say: +12.8, the only TD3 run
+# on these two tasks that overrates. Its smoothed policy collects 6.7, more than the
+# noise-free one (a gap of -12.2), so here the noise of smoothing helps the policy rather
+# than costing it. TD3's twins agree within 0.1 on all three seeds. DDPG's seed 0 has the
 # largest bias of all these runs: its critic says 39.6 where its policy, which does not
-# walk, collects -11.0 (+50.7), and 39.6 is far above even what TD3's walking policy
-# collects from the same 20 start states (9.0). Seed 1's critic says 32.1 against -15.0
+# walk, collects -11.0 (+50.7), and 39.6 is far above even what TD3's walking policies
+# collect from the same 20 start states (9.0 at most). Seed 1's critic says 32.1 against -15.0
 # (+47.1), seed 2's 10.8 against -7.8 (+18.7): the seed whose policy walks from some start
 # states (section 5) overrates least, and the three biases fall in the reverse order of the
 # three test means. A critic that wrong hands its actor a wrong gradient to climb; three
@@ -558,18 +570,20 @@ for record in final_bias:
 #
 # ## 7. What this chapter concludes
 #
-# At the zoo's budgets and settings (sections 5 and 6), from the runs made so far:
+# At the zoo's budgets and settings (sections 5 and 6), three seeds per algorithm and task:
 #
 # - **Where TD3 wins.** On LunarLander TD3's three seeds test at 199.2 ± 30.4, level with
 #   the zoo's TD3 (207.5 ± 67.6), and DDPG's at 146.1 ± 41.0, short of the zoo's DDPG
-#   (230.2 ± 92.4). On BipedalWalker TD3's seed 0 walks (309.3), and none of DDPG's three
-#   seeds does (-85.5 ± 113.3 over the seeds; the zoo's DDPG 197.5 ± 141.6).
+#   (230.2 ± 92.4). On BipedalWalker all three of TD3's seeds walk, 291.3 ± 26.3 over the
+#   seeds, level with the zoo's TD3 (306.0 ± 56.9), and none of DDPG's three does (-85.5 ±
+#   113.3 over the seeds), far short of the zoo's DDPG (197.5 ± 141.6).
 # - **Where it does not.** On Pendulum every seed of both tests between -139.6 and -136.0:
 #   TD3's changes neither help nor hurt on the easy task.
 # - **Why, as far as these runs can tell.** TD3 wins where DDPG's critic is most wrong about
 #   its own policy: +25.8 to +33.6 on LunarLander and +18.7 to +50.7 on BipedalWalker,
-#   against TD3's -10.2 to -2.2 on the same two tasks; on BipedalWalker the DDPG seed that
-#   overrates least is the one that tests highest. On Pendulum both critics overrate by
+#   against TD3's -10.2 to +12.8 on the same two tasks; on BipedalWalker the DDPG seed that
+#   overrates least is the one that tests highest, and TD3's one seed that overrates is
+#   its lowest. On Pendulum both critics overrate by
 #   about as much (DDPG +11.1 to +12.3, TD3 +10.0 to +10.7), and the returns tie. That is
 #   the TD3 paper's account: an actor that climbs an overrating critic is led towards
 #   actions whose value is the critic's error. These runs show the large bias and the
@@ -582,9 +596,7 @@ for record in final_bias:
 #   read them as rough. The BipedalWalker seeds 0 were made in different sittings, so their
 #   times (58.4 and 69.5 minutes) compare the sittings' machines as much as the
 #   algorithms; DDPG's seeds 1 and 2 took 107.3 and 104.0 minutes side by side on one thread
-#   each.
-# - **Still to run.** TD3's seeds 1 and 2 on BipedalWalker: until then, TD3's walker is one
-#   seed against DDPG's three.
+#   each, TD3's 90.7 and 90.1 the same way in a later sitting.
 #
 # ## References
 #
