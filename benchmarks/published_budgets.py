@@ -45,9 +45,9 @@ def result_path(name: str, seed: int) -> Path:
 
 def run_one(name: str, seed: int, test_episodes: int, total_steps: int | None = None) -> dict[str, Any]:
     """One seed of one preset, resumed from its checkpoint if it has one (runs in a worker)."""
+    import tensorflow as tf
     from machine import cpu_model
 
-    import tensorflow as tf
     from ddpg_tf.threads import intra_op_threads
 
     outcome = run_preset(name, seed, test_episodes=test_episodes, eval_every=EVAL_EVERY, eval_episodes=EVAL_EPISODES,
@@ -88,7 +88,8 @@ def table(runs: dict[str, list[dict[str, Any]]]) -> str:
         s = summary(found)
         each = "; ".join(f"{mean:.1f} +- {std:.1f} ({n})" for _, mean, std, n, _ in s["per_seed"])
         zoo = f"{chosen.published.mean:.1f} +- {chosen.published.std:.1f}" if chosen.published else "-"
-        times = ", ".join(f"{seconds:.0f} s" if seconds < 600 else f"{seconds / 60:.0f} min" for *_, seconds in s["per_seed"])
+        times = ", ".join(f"{seconds:.0f} s" if seconds < 600 else f"{seconds / 60:.0f} min"
+                          for *_, seconds in s["per_seed"])
         steps = found[0]["train_settings"]["max_total_steps"]
         over_seeds = f"{s['mean']:.1f} +- {s['seed_std']:.1f}" if len(found) > 1 else "(one seed)"
         lines.append(f"| {name} | {steps:,} | {len(found)} | {each} | {over_seeds} "

@@ -49,7 +49,8 @@ def test_the_target_estimate_is_the_smaller_twin_and_rollouts_average():
         assert q1 == pytest.approx(float(agent.critic(start, action)[0, 0]), rel=1e-6)
         assert target == pytest.approx(min(q1, q2), rel=1e-6) and min(q1, q2) < max(q1, q2)
     # Pendulum is deterministic: a second rollout from the same start gives the same return
-    assert measured["returns"] == pytest.approx(estimate_and_return(agent, "Pendulum-v1", [5, 6], horizon=50)["returns"])
+    again = estimate_and_return(agent, "Pendulum-v1", [5, 6], horizon=50)
+    assert measured["returns"] == pytest.approx(again["returns"])
     assert measured["smoothing_gap"] == pytest.approx(measured["return"] - measured["smoothed_return"])
     assert measured["smoothed_returns"] != pytest.approx(measured["returns"])  # the noise changed the rollouts
 

@@ -49,7 +49,8 @@ def test_zoo_presets_are_the_zoo_settings(algorithm, task):
     assert chosen.batch_size == SB3_1_0_DEFAULTS["batch_size"] and h["tau"] == SB3_1_0_DEFAULTS["tau"]
     assert chosen.total_steps == ZOO_YML[task]["n_timesteps"]
     td3 = algorithm == "td3"
-    assert h.get("twin_critics", False) == td3 and h.get("policy_delay", 1) == (SB3_1_0_TD3["policy_delay"] if td3 else 1)
+    assert h.get("twin_critics", False) == td3
+    assert h.get("policy_delay", 1) == (SB3_1_0_TD3["policy_delay"] if td3 else 1)
     assert h.get("target_policy_noise", 0.0) == (SB3_1_0_TD3["target_policy_noise"] if td3 else 0.0)
     assert (chosen.published.mean, chosen.published.std) == ZOO_BENCHMARK[(algorithm, task)]
     assert "a930f20" in chosen.source
@@ -68,7 +69,8 @@ def test_td3_paper_presets_follow_the_authors_code():
     assert paper.hyperparameters["actor_lr"] == 1e-3 and paper.update_every == "episode"
     assert paper.warmup_steps == 10_000 and paper.hyperparameters["learning_starts"] == 0  # trains from episode 1
     assert now.hyperparameters["hidden_units"] == (256, 256) and now.batch_size == 256 and now.update_every == 1
-    assert now.hyperparameters["actor_lr"] == 3e-4 and now.warmup_steps == now.hyperparameters["learning_starts"] == 25_000
+    assert now.hyperparameters["actor_lr"] == 3e-4
+    assert now.warmup_steps == now.hyperparameters["learning_starts"] == 25_000
     for chosen in (paper, now):
         assert chosen.hyperparameters["critic_action_layer"] == 0 and chosen.hyperparameters["gamma"] == 0.99
 
