@@ -431,8 +431,8 @@ for run in published:
                  f"{min(e['mean'] for e in evaluations[first:]):6.1f}" if first is not None else
                  f"none at {line}, the highest {best['mean']:.1f} (step {best['steps']:,})")
         print(f"  {run['preset']} seed {run['seed']}: median {np.median(tests):6.1f}, {int((tests >= line).sum())} of "
-              f"{len(tests)} at {line} or more, {int((tests < 0).sum())} below 0, {tests.min():6.1f} to {tests.max():5.1f}; "
-              f"last 100 000 steps "
+              f"{len(tests)} at {line} or more, {int((tests < 0).sum())} below 0, "
+              f"{tests.min():6.1f} to {tests.max():5.1f}; last 100 000 steps "
               f"{min(late):5.1f} to {max(late):5.1f}; {after}")
 
 # %%
@@ -541,32 +541,32 @@ for record in final_bias:
 
 # %% [markdown]
 # **What the final measurement shows.** At the end of the zoo's budget, DDPG's critics
-# overrate their own policies on LunarLander by +25.8 to +33.6 (estimates 45.6 to 51.6 against
-# true returns of 12.0 to 21.9 from these start states: two to four times the value), and TD3's
-# underrate theirs a little, by -3.1 to -10.2. Here the smaller twin and critic 1 differ by
-# less than half a point (TD3 seed 0: 18.0 against 18.3), and target smoothing builds in
-# almost nothing (gaps of +0.1 to +0.5): on LunarLander TD3's critics are simply close to
-# the truth. On Pendulum at the zoo's settings the two algorithms barely differ: DDPG +11.1 to
-# +12.3, TD3 +10.0 to +10.7, and TD3's smoothed policy collects 6.5 to 6.6 less than its
-# noise-free one, so against the policy its target teaches (bias plus gap), TD3's critics
-# overrate by more than DDPG's. On BipedalWalker TD3's seeds 0 and 2 underrate a little,
-# like its LunarLander runs: their critics say 6.8 and 6.1 where their policies collect 9.0
-# and 7.6 (-2.2 and -1.5), and their smoothed policies collect 7.7 and 7.3 (gaps of +1.3
-# and +0.2, built in); the critics are below even that. Seed 1, the walker that tests
-# lowest of the three (section 5), collects -5.5 from these start states, though its
-# critics say 7.3, about what the other two seeds' critics say: +12.8, the only TD3 run
-# on these two tasks that overrates. Its smoothed policy collects 6.7, more than the
-# noise-free one (a gap of -12.2), so here the noise of smoothing helps the policy rather
-# than costing it. TD3's twins agree within 0.1 on all three seeds. DDPG's seed 0 has the
-# largest bias of all these runs: its critic says 39.6 where its policy, which does not
+# overrate their own policies on LunarLander by +25.8 to +33.6 (estimates 45.6 to 51.6
+# against true returns of 12.0 to 21.9 from these start states: two to four times the
+# value), and TD3's underrate theirs a little, by -3.1 to -10.2. Here the smaller twin and
+# critic 1 differ by less than half a point (TD3 seed 0: 18.0 against 18.3), and target
+# smoothing builds in almost nothing (gaps of +0.1 to +0.5): on LunarLander TD3's critics
+# are simply close to the truth. On Pendulum at the zoo's settings the two algorithms barely
+# differ: DDPG +11.1 to +12.3, TD3 +10.0 to +10.7, and TD3's smoothed policy collects 6.5 to
+# 6.6 less than its noise-free one, so against the policy its target teaches (bias plus
+# gap), TD3's critics overrate by more than DDPG's. On BipedalWalker TD3's seeds 0 and 2
+# underrate a little, like its LunarLander runs: their critics say 6.8 and 6.1 where their
+# policies collect 9.0 and 7.6 (-2.2 and -1.5), and their smoothed policies collect 7.7 and
+# 7.3 (gaps of +1.3 and +0.2, built in); the critics are below even that. Seed 1, the walker
+# that tests lowest of the three (section 5), collects -5.5 from these start states, though
+# its critics say 7.3, about what the other two seeds' critics say: +12.8, the only TD3 run
+# on LunarLander or BipedalWalker that overrates. Its smoothed policy collects 6.7, more
+# than the noise-free one (a gap of -12.2), so here the noise of smoothing helps the policy
+# rather than costing it. TD3's twins agree within 0.2 on all three seeds. DDPG's seed 0 has
+# the largest bias of all these runs: its critic says 39.6 where its policy, which does not
 # walk, collects -11.0 (+50.7), and 39.6 is far above even what TD3's walking policies
-# collect from the same 20 start states (9.0 at most). Seed 1's critic says 32.1 against -15.0
-# (+47.1), seed 2's 10.8 against -7.8 (+18.7): the seed whose policy walks from some start
-# states (section 5) overrates least, and the three biases fall in the reverse order of the
-# three test means. A critic that wrong hands its actor a wrong gradient to climb; three
-# seeds show the two together, not which one caused the other. One measurement per run, at
-# its end, from start states only; notebook 10 follows the bias through training and at
-# replayed states.
+# collect from the same 20 start states (9.0 at most). Seed 1's critic says 32.1 against
+# -15.0 (+47.1), seed 2's 10.8 against -7.8 (+18.7): the seed whose policy walks from some
+# start states (section 5) overrates least, and the three biases fall in the reverse order
+# of the three test means. A critic that wrong hands its actor a wrong gradient to climb;
+# three seeds show the two together, not which one caused the other. One measurement per
+# run, at its end, from start states only; notebook 10 follows the bias through training and
+# at replayed states.
 #
 # ## 7. What this chapter concludes
 #
