@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import platform
+import time
 from pathlib import Path
+from typing import Any
 
 
 def cpu_model(cpuinfo: Path = Path("/proc/cpuinfo")) -> str:
@@ -29,3 +31,21 @@ def cpu_model(cpuinfo: Path = Path("/proc/cpuinfo")) -> str:
     if "cpu family" not in fields:
         return name
     return f"{name} (family {fields['cpu family']}, model {fields.get('model', '?')}, {vector})"
+
+
+class CpuShare:
+    """The share of its core a run had: the process's CPU seconds over the wall seconds it took.
+
+    A run pinned to one core with the core to itself comes close to 1; beside other work on the
+    same core it gets less, and its wall time then measures the machine's load as much as the
+    code. Recorded with every timed result so that a table can say which times were contended.
+    """
+
+    def __enter__(self) -> CpuShare:
+        self.share = float("nan")
+        self._cpu, self._wall = time.process_time(), time.perf_counter()
+        return self
+
+    def __exit__(self, *exc: Any) -> None:
+        wall = time.perf_counter() - self._wall
+        self.share = round((time.process_time() - self._cpu) / wall, 3) if wall > 0 else float("nan")

@@ -59,15 +59,17 @@ def run_one(name: str, seed: int, test_episodes: int, total_steps: int | None = 
             timeouts_as_terminal: bool = False) -> dict[str, Any]:  # fmt: skip
     """One seed of one preset, resumed from its checkpoint if it has one (runs in a worker)."""
     import tensorflow as tf
-    from machine import cpu_model
+    from machine import CpuShare, cpu_model
 
     from ddpg_tf.threads import intra_op_threads
 
     folder = CHECKPOINTS / label(name, timeouts_as_terminal) / f"seed{seed}"
-    outcome = run_preset(name, seed, test_episodes=test_episodes, eval_every=EVAL_EVERY, eval_episodes=EVAL_EPISODES,
-                         total_steps=total_steps, checkpoint_dir=str(folder),
-                         timeouts_as_terminal=timeouts_as_terminal)  # fmt: skip
+    with CpuShare() as used:
+        outcome = run_preset(name, seed, test_episodes=test_episodes, eval_every=EVAL_EVERY,
+                             eval_episodes=EVAL_EPISODES, total_steps=total_steps, checkpoint_dir=str(folder),
+                             timeouts_as_terminal=timeouts_as_terminal)  # fmt: skip
     outcome["machine"] = {"cpu": cpu_model(), "cores": len(os.sched_getaffinity(0)), "threads": intra_op_threads(),
+                          "cpu_share": used.share,
                           "tensorflow": tf.__version__, "python": platform.python_version()}  # fmt: skip
     return outcome
 

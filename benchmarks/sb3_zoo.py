@@ -112,7 +112,7 @@ def run_one(task: str, seed: int, timeouts_as_terminal: bool, total_steps: int |
     import gymnasium as gym
     import stable_baselines3
     import torch
-    from machine import cpu_model
+    from machine import CpuShare, cpu_model
     from stable_baselines3 import DDPG
     from stable_baselines3.common.callbacks import BaseCallback
     from stable_baselines3.common.noise import NormalActionNoise
@@ -179,7 +179,8 @@ def run_one(task: str, seed: int, timeouts_as_terminal: bool, total_steps: int |
             (folder / "record.json").write_text(json.dumps(saved))
 
     measure = Measure()
-    model.learn(steps - model.num_timesteps, callback=measure, reset_num_timesteps=False)
+    with CpuShare() as used:
+        model.learn(steps - model.num_timesteps, callback=measure, reset_num_timesteps=False)
     trained, measured = measure.seconds()
     record["train_seconds"] += trained
     record["measure_seconds"] += measured
@@ -191,6 +192,7 @@ def run_one(task: str, seed: int, timeouts_as_terminal: bool, total_steps: int |
             "env_id": chosen.env_id, "env_kwargs": dict(chosen.env_kwargs), "total_steps": steps,
             "final_return": float(np.mean(tests)), "test_rewards": tests, **record,
             "machine": {"cpu": cpu_model(), "cores": len(os.sched_getaffinity(0)), "threads": torch.get_num_threads(),
+                        "cpu_share": used.share,
                         "stable_baselines3": stable_baselines3.__version__, "torch": torch.__version__,
                         "gymnasium": gym.__version__, "python": platform.python_version()}}  # fmt: skip
 

@@ -3,10 +3,11 @@
 from __future__ import annotations
 
 import sys
+import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "benchmarks"))
-from machine import cpu_model  # noqa: E402
+from machine import CpuShare, cpu_model  # noqa: E402
 
 BLOCK = """processor\t: {n}
 vendor_id\t: AuthenticAMD
@@ -43,3 +44,14 @@ def test_a_cpu_without_family_gives_its_name_and_a_missing_file_does_not_fail(tm
     arm = cpuinfo(tmp_path, "processor\t: 0\nmodel name\t: Neoverse-N1\nFeatures\t: fp asimd\n\n")
     assert cpu_model(arm) == "Neoverse-N1"
     assert isinstance(cpu_model(tmp_path / "missing"), str)
+
+
+def test_cpu_share_is_near_one_for_work_and_near_zero_for_waiting():
+    with CpuShare() as busy:
+        end = time.perf_counter() + 0.3
+        while time.perf_counter() < end:
+            pass
+    with CpuShare() as idle:
+        time.sleep(0.3)
+    assert busy.share > 0.5  # a busy loop: as much of the core as the machine gave it
+    assert idle.share < 0.2  # sleeping: the wall clock runs, the CPU clock hardly does
