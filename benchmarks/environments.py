@@ -29,8 +29,8 @@ import numpy as np  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
 from ddpg_tf import moving_average  # noqa: E402
-from ddpg_tf.evaluation import train_and_test  # noqa: E402
-from ddpg_tf.runner import run_jobs  # noqa: E402
+from ddpg_tf.analysis.evaluation import train_and_test  # noqa: E402
+from ddpg_tf.experiments.runner import run_jobs  # noqa: E402
 
 # Common to every run: 50 gradient steps every 50 environment steps (as many updates
 # as the tutorial's one-per-step, in one compiled call), batch 64, the tutorial's
@@ -39,7 +39,7 @@ UPDATE_EVERY = 50
 BATCH_SIZE = 64
 # What each run measures besides its final test: 5 noise-free evaluation episodes every
 # 20 training episodes (what the policy scores while it learns; the curves in the plot),
-# and the critic's bias from 5 fixed start states every 10 (ddpg_tf.bias; notebook 11).
+# and the critic's bias from 5 fixed start states every 10 (ddpg_tf.analysis.bias; notebook 11).
 # Neither changes the training run; their time is reported apart from the training time.
 MEASURE = {"eval_every": 20, "eval_episodes": 5, "probe_every": 10}
 
@@ -220,7 +220,7 @@ def main() -> None:
         args.json.parent.mkdir(parents=True, exist_ok=True)
         args.json.write_text(json.dumps(results, indent=1))
 
-    if jobs:  # side by side, one core and one TensorFlow thread per run (ddpg_tf.runner)
+    if jobs:  # side by side, one core and one TensorFlow thread per run (ddpg_tf.experiments.runner)
         print(f"{len(jobs)} runs on {args.workers or 'one per core'} workers", flush=True)
         run_jobs(run, jobs, workers=args.workers, on_result=keep)
     args.json.write_text(json.dumps(results, indent=1))

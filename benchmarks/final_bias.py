@@ -31,7 +31,7 @@ from typing import Any
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from ddpg_tf.presets import PRESETS, preset  # noqa: E402
+from ddpg_tf.experiments.presets import PRESETS, preset  # noqa: E402
 
 RESULTS = Path(__file__).resolve().parent / "results"
 CHECKPOINTS = Path("runs") / "published"
@@ -44,7 +44,7 @@ def measure(name: str, seed: int, checkpoint: Path, states: int = 20, rollouts: 
 
     ``changes`` are the hyperparameters the run changed from the preset (tests' small networks).
     """
-    from ddpg_tf.bias import estimate_and_return
+    from ddpg_tf.analysis.bias import estimate_and_return
     from ddpg_tf.checkpoints import load_checkpoint
 
     chosen = preset(name)

@@ -1,4 +1,4 @@
-"""Independent runs side by side against the same runs in turn: what ``ddpg_tf.runner`` gains.
+"""Independent runs side by side against the same runs in turn: what ``ddpg_tf.experiments.runner`` gains.
 
 The same jobs (full rl-baselines3-zoo TD3 runs on Pendulum, ``zoo-td3-Pendulum``: 20 000
 steps, 10 000 of them with gradient steps) are run three ways, and each way's wall time,
@@ -11,7 +11,7 @@ start-up of its processes included, is measured in this one process:
 
 The two worker ways must give the same numbers for every seed (same thread count); the
 first may differ in its last digits on CPUs where the thread count changes them
-(``ddpg_tf.threads``). Run it alone on the machine: it measures the machine's cores.
+(``ddpg_tf.experiments.threads``). Run it alone on the machine: it measures the machine's cores.
 
     python benchmarks/parallel_runs.py             # seeds 0 and 1, about 5 minutes on 2 cores
 """
@@ -28,9 +28,9 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from ddpg_tf.presets import run_preset  # noqa: E402
-from ddpg_tf.runner import run_jobs  # noqa: E402
-from ddpg_tf.threads import intra_op_threads  # noqa: E402
+from ddpg_tf.experiments.presets import run_preset  # noqa: E402
+from ddpg_tf.experiments.runner import run_jobs  # noqa: E402
+from ddpg_tf.experiments.threads import intra_op_threads  # noqa: E402
 
 
 def numbers(outcome: dict) -> tuple:

@@ -1,8 +1,8 @@
 """DDPG and TD3 at rl-baselines3-zoo's budgets and settings, beside the zoo's published figures.
 
-Each (preset, seed) trains with a preset of ``ddpg_tf.presets`` (the zoo's settings for that
+Each (preset, seed) trains with a preset of ``ddpg_tf.experiments.presets`` (the zoo's settings for that
 task, its step budget), then tests its noise-free policy on ``--test-episodes`` episodes from
-environment seeds it never trained on. The runs go through ``ddpg_tf.runner``: one worker
+environment seeds it never trained on. The runs go through ``ddpg_tf.experiments.runner``: one worker
 per core, each on one core and one TensorFlow thread. A run checkpoints as it goes
 (``runs/published/``, not committed) and resumes when started again; a finished run is
 one small JSON file in ``benchmarks/results/published/``, and is skipped after that.
@@ -31,8 +31,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import numpy as np  # noqa: E402
 
-from ddpg_tf.presets import PRESETS, preset, run_preset  # noqa: E402
-from ddpg_tf.runner import run_jobs  # noqa: E402
+from ddpg_tf.experiments.presets import PRESETS, preset, run_preset  # noqa: E402
+from ddpg_tf.experiments.runner import run_jobs  # noqa: E402
 
 RESULTS = Path(__file__).resolve().parent / "results" / "published"
 CHECKPOINTS = Path("runs") / "published"
@@ -61,7 +61,7 @@ def run_one(name: str, seed: int, test_episodes: int, total_steps: int | None = 
     import tensorflow as tf
     from machine import CpuShare, cpu_model
 
-    from ddpg_tf.threads import intra_op_threads
+    from ddpg_tf.experiments.threads import intra_op_threads
 
     folder = CHECKPOINTS / label(name, timeouts_as_terminal) / f"seed{seed}"
     with CpuShare() as used:

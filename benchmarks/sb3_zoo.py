@@ -1,7 +1,7 @@
 """Stable-Baselines3's own DDPG with rl-baselines3-zoo's settings, beside ours at the same budgets.
 
 The field's reference DDPG, run here with the zoo's v1.0 settings for a task (the same
-``ddpg_tf.presets`` entries that our runs use: gamma, buffer, ``learning_starts``, batch 100,
+``ddpg_tf.experiments.presets`` entries that our runs use: gamma, buffer, ``learning_starts``, batch 100,
 Gaussian noise 0.1, [400, 300], one gradient step per environment step after each episode),
 on the same gymnasium task and machine, and measured the way ``published_budgets.py``
 measures ours: an evaluation of 5 noise-free episodes every 20 training episodes (from
@@ -15,7 +15,7 @@ without it SB3 2.x bootstraps from a cut-off, as ``ddpg_tf`` does.
 1.0 on gym 0.18.0's task (LunarLanderContinuous-v2), in the environment that
 ``benchmarks/sb3_v1_env.sh`` makes (``sb3_v1_worker.py`` runs there; no resume).
 
-The runs go through ``ddpg_tf.runner``: one worker per core, one PyTorch thread each. A run
+The runs go through ``ddpg_tf.experiments.runner``: one worker per core, one PyTorch thread each. A run
 saves its model, replay buffer and record every ``--save-every`` steps under
 ``runs/sb3/`` (not committed) and resumes from there when started again; a resumed run
 records where it resumed (on Box2D it then parts from the uninterrupted run: the physics
@@ -30,7 +30,7 @@ world is new). A finished run is one JSON file in ``benchmarks/results/sb3/``.
 ``--table`` writes ``benchmarks/results/zoo_ddpg.md`` from the finished runs: for each task and
 side (ours or SB3, each time-limit handling, SB3 1.0), each seed's mean test return, the
 interquartile mean with its 95 % stratified-bootstrap interval and the probability that a run
-of the side beats a run of ours with cut-offs bootstrapped (rliable, ``ddpg_tf.comparison``).
+of the side beats a run of ours with cut-offs bootstrapped (rliable, ``ddpg_tf.analysis.comparison``).
 """
 
 from __future__ import annotations
@@ -49,10 +49,10 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import numpy as np  # noqa: E402
 
-from ddpg_tf.evaluation import TEST_SEED_OFFSET  # noqa: E402
-from ddpg_tf.presets import ZOO_TASKS, preset  # noqa: E402
-from ddpg_tf.runner import run_jobs  # noqa: E402
-from ddpg_tf.training import EVAL_SEED_OFFSET  # noqa: E402
+from ddpg_tf.analysis.evaluation import TEST_SEED_OFFSET  # noqa: E402
+from ddpg_tf.callbacks import EVAL_SEED_OFFSET  # noqa: E402
+from ddpg_tf.experiments.presets import ZOO_TASKS, preset  # noqa: E402
+from ddpg_tf.experiments.runner import run_jobs  # noqa: E402
 
 RESULTS = Path(__file__).resolve().parent / "results" / "sb3"
 CHECKPOINTS = Path("runs") / "sb3"
@@ -105,7 +105,7 @@ def deterministic_returns(model: Any, env: Any, seeds: range) -> list[float]:
 def run_one(task: str, seed: int, timeouts_as_terminal: bool, total_steps: int | None = None,
             test_episodes: int = 100, save_every: int = 50_000, checkpoints: Path = CHECKPOINTS,
             **changes: Any) -> dict[str, Any]:  # fmt: skip
-    """One seed, resumed from its last save if there is one (runs in a worker of ``ddpg_tf.runner``).
+    """One seed, resumed from its last save if there is one (runs in a worker of ``ddpg_tf.experiments.runner``).
 
     ``changes`` override SB3 settings (for tests: a small ``learning_starts``, smaller networks).
     """
@@ -258,7 +258,7 @@ def resumed_from(run: dict[str, Any]) -> bool | None:
 
 def table(published: Path = PUBLISHED, sb3: Path = RESULTS) -> str:
     """The Markdown table of ``--table``: one row per task and side, with rliable's statistics against ours."""
-    from ddpg_tf.comparison import iqm, probability_of_improvement, verdict
+    from ddpg_tf.analysis.comparison import iqm, probability_of_improvement, verdict
 
     lines = ["| task | DDPG at the zoo's settings | runs | each seed's test mean (100 episodes) | IQM [95 % CI] | "
              "P(side > ddpg_tf, bootstrapped) [95 % CI] | what that lets one say | train minutes (threads) | resumed |",

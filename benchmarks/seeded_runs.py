@@ -3,7 +3,7 @@
 Made to check that a change to the package keeps its numbers: run it on a checkout from
 before the change and on one from after, on the same machine, and compare the two files
 (``--compare``). It runs against whichever ``ddpg_tf`` comes first on ``sys.path``, so
-a checkout from before ``ddpg_tf.agents`` works too (its ``DDPGAgent`` takes every option).
+a checkout from before ``ddpg_tf.algorithms.factory`` works too (its ``DDPGAgent`` takes every option).
 
     PYTHONPATH=OLD_CHECKOUT python benchmarks/seeded_runs.py /tmp/before.json
     python benchmarks/seeded_runs.py /tmp/after_core.json --kind core

@@ -48,7 +48,7 @@ from step_breakdown import arithmetic, matmul_rate  # noqa: E402
 from tutorial_reference import ReferenceAgent, reference_train  # noqa: E402
 
 from ddpg_tf import ReplayBuffer, make_agent, train  # noqa: E402
-from ddpg_tf.training import Callback  # noqa: E402
+from ddpg_tf.callbacks import Callback  # noqa: E402
 
 
 def reference_steps_per_second(episodes: int) -> float:

@@ -41,8 +41,8 @@ if threads is not None:
 if {determinism!r}:
     tf.config.experimental.enable_op_determinism()
 import ddpg_tf
-from ddpg_tf.sweep import evaluate_config
-from ddpg_tf.threads import intra_op_threads
+from ddpg_tf.experiments.sweep import evaluate_config
+from ddpg_tf.experiments.threads import intra_op_threads
 row = {{"package": ddpg_tf.__file__, "intra_op_threads": intra_op_threads()}}
 if {run!r}:
     out = evaluate_config({{"tau": 0.005, "jit_compile": {jit!r}}}, 0, episodes=2, test_episodes=1, update_every=50)

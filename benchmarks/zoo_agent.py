@@ -49,8 +49,8 @@ import numpy as np  # noqa: E402
 from machine import cpu_model  # noqa: E402
 from sb3_zoo import PUBLISHED, deterministic_returns, run_v1_worker  # noqa: E402
 
-from ddpg_tf.evaluation import TEST_SEED_OFFSET  # noqa: E402
-from ddpg_tf.presets import ZOO_TASKS  # noqa: E402
+from ddpg_tf.analysis.evaluation import TEST_SEED_OFFSET  # noqa: E402
+from ddpg_tf.experiments.presets import ZOO_TASKS  # noqa: E402
 
 RESULTS = Path(__file__).resolve().parent / "results" / "zoo_agent"
 

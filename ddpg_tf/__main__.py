@@ -1,3 +1,3 @@
-from ddpg_tf.cli import main
+from ddpg_tf.experiments.cli import main
 
 main()

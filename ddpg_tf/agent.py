@@ -9,8 +9,8 @@ Read ``update`` and ``train_step`` beside the tutorial's ``update``; what differ
 * the step is compiled with XLA (``tf.function(jit_compile=True)``), and
   ``update(steps=n)`` runs ``n`` steps in one compiled call.
 
-TD3 (``ddpg_tf/td3.py``), prioritized replay and the faster agents of ``ddpg_tf/fast/``
-are subclasses; ``ddpg_tf.agents.make_agent`` picks one from the settings.
+TD3 (``ddpg_tf/algorithms/td3.py``), prioritized replay and the faster agents of ``ddpg_tf/fast/``
+are subclasses; ``ddpg_tf.algorithms.factory.make_agent`` picks one from the settings.
 """
 
 from __future__ import annotations
@@ -92,16 +92,22 @@ class DDPGAgent(Persistence):
         self.noise = make_exploration(config, self.action_dim, self.noise_seed)
         self.noise.bind(self.actor, self._new_actor)  # parameter noise builds its perturbed actor here
 
-        # The compiled calls. A batch enters as one tensor of packed rows (Batch.packed): XLA's
-        # program, and so its rounding, is then the one that made the course's stored runs.
-        jit, states = config.jit_compile, tf.TensorSpec([None, self.state_dim], tf.float32)
+        self._compile()
+        self._last_actor_loss = float("nan")
+
+    def _compile(self) -> None:
+        """The compiled calls, bound to the networks the agent holds now (again when ``actor`` is replaced).
+
+        A batch enters as one tensor of packed rows (``Batch.packed``): XLA's program, and so
+        its rounding, is then the one that made the course's stored runs.
+        """
+        jit, states = self.config.jit_compile, tf.TensorSpec([None, self.state_dim], tf.float32)
         rows = tf.TensorSpec([None, None, 2 * self.state_dim + self.action_dim + 2], tf.float32)
         self._policy = tf.function(self.actor.call, jit_compile=jit, input_signature=[states])
         self._exploring_policy = tf.function(self.noise.acting_actor(self.actor).call, jit_compile=jit,
                                              input_signature=[states])  # fmt: skip
         self._train_steps = tf.function(lambda rows: self.train_steps(self.unpack(rows)), jit_compile=jit,
                                         input_signature=[rows])  # fmt: skip
-        self._last_actor_loss = float("nan")
 
     def _new_actor(self) -> Actor:
         actor = Actor(self.action_dim, self.action_high, self.action_low, self.config.hidden_units,
@@ -125,7 +131,34 @@ class DDPGAgent(Persistence):
         state_dim, action_dim, low, high = check_env_spaces(env)
         return cls(state_dim, action_dim, high, low, **hyperparameters)
 
-    # --- the tutorial's attributes (gamma and tau live in variables that the compiled step reads) ---
+    # --- settings a built agent may change, and the actor it may be given ---
+    # Read afresh at every use: variables of the compiled step, the optimizers' rates, a Python
+    # check. Every other field shaped the networks, buffer, noise or compiled step when built.
+    live_fields = frozenset({"gamma", "tau", "actor_lr", "critic_lr", "learning_starts"})
+
+    @property
+    def config(self) -> Hyperparameters:
+        """The agent's settings; a new one may change ``live_fields`` only (others are refused)."""
+        return self._config
+
+    @config.setter
+    def config(self, config: Hyperparameters) -> None:
+        if not hasattr(self, "_config"):  # built now
+            self._config = config
+            return
+        fixed = [name for name in Hyperparameters.names()
+                 if getattr(config, name) != getattr(self._config, name) and name not in self.live_fields]  # fmt: skip
+        if fixed:
+            raise ValueError(f"{', '.join(fixed)} cannot change in a built agent: the networks, buffer, noise and "
+                             f"compiled step were made with the old value. Build a new agent instead, e.g. "
+                             f"type(agent).from_env(env, **{{**agent.hyperparameters, {fixed[0]!r}: ...}}); "
+                             f"these may change: {', '.join(sorted(self.live_fields))}")  # fmt: skip
+        self._config = config
+        self._gamma.assign(config.gamma)
+        self._tau.assign(config.tau)
+        self.actor_optimizer.learning_rate.assign(config.actor_lr)
+        self.critic_optimizer.learning_rate.assign(config.critic_lr)
+
     @property
     def gamma(self) -> float:
         return self.config.gamma
@@ -133,7 +166,6 @@ class DDPGAgent(Persistence):
     @gamma.setter
     def gamma(self, value: float) -> None:
         self.config = self.config.replace(gamma=float(value))
-        self._gamma.assign(value)
 
     @property
     def tau(self) -> float:
@@ -142,7 +174,29 @@ class DDPGAgent(Persistence):
     @tau.setter
     def tau(self, value: float) -> None:
         self.config = self.config.replace(tau=float(value))
-        self._tau.assign(value)
+
+    @property
+    def actor(self) -> Actor:
+        return self._actor
+
+    @actor.setter
+    def actor(self, actor: Actor) -> None:
+        """A new actor acts and trains from now on; its target starts as its copy, its optimizer afresh."""
+        if not hasattr(self, "_actor"):  # built now
+            self._actor = actor
+            return
+        if not actor.built:
+            build_actor(actor, self.state_dim)
+        shapes = [w.shape for w in actor.get_weights()]
+        if shapes != [w.shape for w in self.target_actor.get_weights()]:
+            raise ValueError(f"the new actor's weights are shaped {shapes}, the target actor's differently: for "
+                             f"another architecture, override _new_actor, which builds the actor and its target")
+        self._actor = actor
+        self.target_actor.set_weights(actor.get_weights())
+        self.actor_optimizer = keras.optimizers.Adam(learning_rate=self.config.actor_lr)
+        self.actor_optimizer.build(actor.trainable_variables)
+        self.noise.bind(actor, self._new_actor)
+        self._compile()
 
     @property
     def noise_stddev(self) -> float:
@@ -188,27 +242,43 @@ class DDPGAgent(Persistence):
 
     def train_step(self, batch: Batch) -> Losses:
         """One DDPG step on a batch: critic, then actor, then the target networks."""
+        critic_loss = self.critic_step(batch)
+        actor_loss = self.actor_step(batch.states)
+        self.update_target_networks()
+        return Losses(critic_loss, actor_loss)
+
+    def critic_step(self, batch: Batch) -> tf.Tensor:
+        """One gradient step of the critic towards the Bellman targets; its loss."""
         # The target needs no gradient, so it is computed before the tape starts.
         targets = self.bellman_targets(batch.rewards, batch.next_states, batch.dones)
         with tf.GradientTape() as tape:
             critic_loss = self.critic_loss(batch, targets)
         critic_vars = self.critic_variables()
         self.critic_optimizer.apply_gradients(zip(tape.gradient(critic_loss, critic_vars), critic_vars))
+        return critic_loss
 
+    def actor_step(self, states: tf.Tensor) -> tf.Tensor:
+        """One gradient step of the actor along the deterministic policy gradient; its loss."""
         with tf.GradientTape() as tape:
-            actor_loss = self.actor_loss(batch.states)
+            actor_loss = self.actor_loss(states)
         actor_vars = self.actor.trainable_variables
         self.actor_optimizer.apply_gradients(zip(tape.gradient(actor_loss, actor_vars), actor_vars))
-
-        self.update_target_networks()
-        return Losses(critic_loss, actor_loss)
+        return actor_loss
 
     def bellman_targets(self, rewards: Any, next_states: Any, dones: Any) -> tf.Tensor:
-        """``r + gamma * (1 - terminated) * Q'(s', mu'(s'))``, one per sample, shape ``(batch, 1)``."""
+        """``r + gamma * (1 - terminated) * Q'(s', a')``, ``a' = target_actions(s')``, shape ``(batch, 1)``."""
         rewards = tf.reshape(tf.cast(rewards, tf.float32), (-1, 1))
         dones = tf.reshape(tf.cast(dones, tf.float32), (-1, 1))
-        next_q = self.target_critic(next_states, self.target_actor(next_states))
+        next_q = self.target_q(next_states, self.target_actions(next_states))
         return rewards + self._gamma * (1.0 - dones) * next_q
+
+    def target_actions(self, next_states: Any) -> tf.Tensor:
+        """``mu'(s')``, the target actor's action (TD3 adds smoothing noise)."""
+        return self.target_actor(next_states)
+
+    def target_q(self, next_states: Any, actions: tf.Tensor) -> tf.Tensor:
+        """``Q'(s', a')``, the target critic's value (TD3 takes the smaller of its two)."""
+        return self.target_critic(next_states, actions)
 
     def critic_loss(self, batch: Batch, targets: tf.Tensor) -> tf.Tensor:
         """Mean squared distance of ``Q(s, a)`` from its Bellman target."""

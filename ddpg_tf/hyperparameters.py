@@ -128,8 +128,8 @@ class Hyperparameters:
 
     @classmethod
     def td3(cls, **changes: Any) -> Hyperparameters:
-        """TD3 as its paper sets it: twin critics, smoothing 0.2 clipped at 0.5, policy delay 2."""
-        return cls(**{"twin_critics": True, "target_policy_noise": 0.2, "policy_delay": 2, **changes})
+        """TD3 as its paper sets it (``TD3_PAPER_SETTINGS``), with ``changes``."""
+        return cls(**{**TD3_PAPER_SETTINGS, **changes})
 
     @classmethod
     def names(cls) -> tuple[str, ...]:
@@ -160,6 +160,10 @@ class Hyperparameters:
 
 
 # Options that only some agent classes implement, and the class to use for each.
+# TD3's three changes as Fujimoto et al. (2018) set them: twin critics, target smoothing noise
+# 0.2 clipped at 0.5 (fractions of the action half-range), the actor every second critic step.
+TD3_PAPER_SETTINGS = {"twin_critics": True, "target_policy_noise": 0.2, "target_noise_clip": 0.5, "policy_delay": 2}
+
 OPTION_HOMES = {
     "twin_critics": "TD3Agent", "target_policy_noise": "TD3Agent", "target_noise_clip": "TD3Agent",
     "policy_delay": "TD3Agent", "prioritized_replay": "PrioritizedDDPGAgent",

@@ -89,25 +89,53 @@ def save_agent(agent: DDPGAgent, path: str | os.PathLike) -> Path:
 def load_agent(cls: type[DDPGAgent], path: str | os.PathLike) -> DDPGAgent:
     """Rebuild an agent saved by ``save_agent``; it acts and trains on exactly where it stopped.
 
-    ``cls`` is used if it implements the saved settings; otherwise the class that does
-    (``ddpg_tf.agents.agent_class``), fast if ``cls`` is: ``DDPGAgent.load`` loads a saved TD3 agent too.
+    ``cls`` is used if it implements the saved settings; otherwise the imported class that
+    does (see ``implementing_class``): ``DDPGAgent.load`` loads a saved TD3 agent too, once
+    ``TD3Agent`` has been imported.
     """
-    from ddpg_tf.agents import agent_class
-    from ddpg_tf.fast import FastAgent
-
     folder = Path(path)
     config = read_config(folder)
     hyperparameters = dict(config["hyperparameters"])
     saved_seed = hyperparameters.get("seed")
     hyperparameters["seed"] = None  # the saved weights and generator states replace any seeding
-    needed = agent_class(hyperparameters, fast=issubclass(cls, FastAgent))
-    if not issubclass(cls, needed):
-        cls = needed
+    cls = implementing_class(cls, hyperparameters, config.get("agent_class", "?"), folder)
     agent = cls(config["state_dim"], config["action_dim"], config["action_high"], config["action_low"],
                 **hyperparameters)  # fmt: skip
-    agent.config = agent.config.replace(seed=saved_seed)
+    agent._config = agent.config.replace(seed=saved_seed)  # a record of how it was built: nothing to redo
     restore_agent(agent, folder, config)
     return agent
+
+
+def implementing_class(cls: type[DDPGAgent], hyperparameters: dict[str, Any], saved_class: str = "?",
+                       folder: Path | None = None) -> type[DDPGAgent]:  # fmt: skip
+    """``cls`` if it implements ``hyperparameters``' options, else the imported agent class that does.
+
+    Each class names the options it implements (``handles``); the choice goes to ``cls``
+    itself, then its subclasses, then the other agent classes, and among those to one as
+    fast as ``cls`` (the fast agents are the ones that handle ``split_action_gradient``)
+    with the fewest options. The core imports no variant: a class is found only once its
+    module has been imported (``ddpg_tf.algorithms.factory.load_any_agent`` imports them all).
+    """
+    from ddpg_tf.hyperparameters import OPTION_HOMES, Hyperparameters
+
+    config, defaults = Hyperparameters.from_mapping(hyperparameters), Hyperparameters.defaults()
+    needs = {name for name in OPTION_HOMES if getattr(config, name) != defaults[name]}
+    root = next(c for c in reversed(cls.__mro__) if issubclass(c, Persistence) and c is not Persistence)
+    family, queue = [cls], [root]
+    while queue:  # every imported agent class, breadth first: the simpler ones come first
+        for sub in queue.pop(0).__subclasses__():
+            if sub not in family:
+                family.append(sub)
+                queue.append(sub)
+    fast = "split_action_gradient" in cls.handles
+    fitting = [c for c in family if needs <= c.handles]
+    if not fitting:
+        raise ValueError(f"the agent saved in {folder} is a {saved_class} with {', '.join(sorted(needs))}, which "
+                         f"{cls.__name__} does not implement and no imported class does: import {saved_class} "
+                         f"first (from ddpg_tf import {saved_class}), or load it with "
+                         f"ddpg_tf.algorithms.factory.load_any_agent(path)")  # fmt: skip
+    return min(fitting, key=lambda c: (not issubclass(c, cls), ("split_action_gradient" in c.handles) != fast,
+                                       len(c.handles)))  # fmt: skip
 
 
 def restore_agent(agent: DDPGAgent, path: str | os.PathLike, config: dict[str, Any] | None = None) -> None:

@@ -209,14 +209,16 @@ assert largest < 1e-4 and np.allclose(hand_losses, package_losses, rtol=1e-3)
 # The difference is at the level of float32 rounding (XLA orders some sums
 # differently): the package's `update` is these three steps. Here is its own code:
 # `update` samples a batch and runs `DDPGAgent.train_step` (in `ddpg_tf/agent.py`),
-# compiled with XLA; the Bellman target, the two losses and the soft update are
-# methods of their own, which a subclass may override.
+# compiled with XLA: the critic's step, the actor's step, the soft update. Each step,
+# the Bellman target with its target action and target value, and the two losses are
+# methods of their own, which a subclass may override (TD3 overrides three of them).
 
 # %%
 import inspect
 
 print(inspect.getsource(DDPGAgent.train_step))
-for hook in (DDPGAgent.bellman_targets, DDPGAgent.critic_loss, DDPGAgent.actor_loss, DDPGAgent.update_target_networks):
+for hook in (DDPGAgent.critic_step, DDPGAgent.actor_step, DDPGAgent.bellman_targets, DDPGAgent.target_actions,
+             DDPGAgent.target_q, DDPGAgent.critic_loss, DDPGAgent.actor_loss, DDPGAgent.update_target_networks):
     print(inspect.getsource(hook))
 
 # %% [markdown]

@@ -164,13 +164,14 @@ from ddpg_tf.networks import build_actor, build_critic
 # %% [markdown]
 # ## The actor's loss is that chain rule
 #
-# The package's actor step is three lines of `DDPGAgent.train_step` in
-# `ddpg_tf/agent.py`, with the loss in a method of its own, `DDPGAgent.actor_loss`.
-# Printed from the package itself, so that what you read here is what runs:
+# The package's actor step is three lines of `DDPGAgent.actor_step` in
+# `ddpg_tf/agent.py` (which `train_step` calls after the critic's step), with the loss
+# in a method of its own, `DDPGAgent.actor_loss`. Printed from the package itself, so
+# that what you read here is what runs:
 
 # %%
 # NBVAL_CHECK_OUTPUT
-step_lines, first = inspect.getsourcelines(DDPGAgent.train_step)
+step_lines, first = inspect.getsourcelines(DDPGAgent.actor_step)
 loss_line = next(i for i, line in enumerate(step_lines) if "actor_loss = self.actor_loss" in line)
 apply_line = next(i for i, line in enumerate(step_lines) if "actor_optimizer.apply_gradients" in line)
 for i in range(loss_line - 1, apply_line + 1):  # from the tape's `with` line to the optimizer's step
@@ -436,7 +437,7 @@ print("DDPGAgent.bellman_targets" + str(inspect.signature(DDPGAgent.bellman_targ
 source, first_line = inspect.getsourcelines(DDPGAgent.bellman_targets)
 module_file = DDPGAgent.__module__.replace(".", "/") + ".py"
 for offset, line in enumerate(source):
-    if "target_actor(next_states)" in line:
+    if "target_actions(next_states)" in line:
         print(f"{module_file}, line {first_line + offset}: {line.strip()}")
 
 # %% [markdown]
@@ -523,13 +524,13 @@ for label, log_b in log_behaviour.items():
 #    until the buffer holds a full minibatch (`DDPGAgent.ready_to_learn`; with
 #    `learning_starts=n`, until it holds $n$ transitions, as rl-baselines3-zoo does);
 # 5. compute the targets $y_i = r_i + \gamma\,(1 - d_i)\,Q'(s'_i, \mu'(s'_i))$:
-#    `agent.py` `DDPGAgent.bellman_targets` (the paper's line has no
-#    $(1 - d_i)$; notebook 4 shows why it matters);
+#    `agent.py` `DDPGAgent.bellman_targets`, with $\mu'(s'_i)$ from `target_actions` and
+#    $Q'$ from `target_q` (the paper's line has no $(1 - d_i)$; notebook 4 shows why it matters);
 # 6. update the critic to minimise $L_Q(\phi) = \frac{1}{N} \sum_i \big(y_i - Q_\phi(s_i, a_i)\big)^2$:
-#    `agent.py` `DDPGAgent.train_step`, with the loss from `DDPGAgent.critic_loss`;
+#    `agent.py` `DDPGAgent.critic_step`, with the loss from `DDPGAgent.critic_loss`;
 # 7. update the actor along the deterministic policy gradient,
 #    $\frac{1}{N} \sum_i \nabla_\theta \mu_\theta(s_i)\, \nabla_a Q_\phi(s_i, a)\big|_{a=\mu_\theta(s_i)}$ (this notebook):
-#    `agent.py` `DDPGAgent.train_step`, with the loss from `DDPGAgent.actor_loss`;
+#    `agent.py` `DDPGAgent.actor_step`, with the loss from `DDPGAgent.actor_loss`;
 # 8. move the target networks a fraction $\tau$ towards the online ones,
 #    $\theta' \leftarrow \tau\,\theta + (1 - \tau)\,\theta'$ and $\phi' \leftarrow \tau\,\phi + (1 - \tau)\,\phi'$:
 #    `agent.py` `DDPGAgent.update_target_networks` (each network through `soft_update`),
@@ -548,7 +549,7 @@ for label, log_b in log_behaviour.items():
 # The package's options go beyond Algorithm 1, each after a later paper:
 #
 # * `prioritized_replay=True`: replay transitions with large errors more often
-#   (`prioritized_replay.py` `PrioritizedReplayBuffer`; Schaul et al. 2015);
+#   (`algorithms/prioritized_replay.py` `PrioritizedReplayBuffer`; Schaul et al. 2015);
 # * `noise_type="parameter"`: explore by perturbing the actor's weights instead of
 #   its actions (`noise.py` `ParameterNoise`; Plappert et al. 2017);
 # * `layer_norm=True`: normalise each hidden layer's activations per sample (Ba et
@@ -556,6 +557,12 @@ for label, log_b in log_behaviour.items():
 #   across layers;
 # * `twin_critics`, `target_policy_noise` and `policy_delay`: the three changes of
 #   TD3, DDPG's successor (Fujimoto et al. 2018).
+#
+# Every file named above for steps 1-8 sits at the top of `ddpg_tf/`, and none of them
+# imports anything from its folders: the variants (`algorithms/`: TD3 and prioritized
+# replay as subclasses of `DDPGAgent`), the fast twins (`fast/`), measurement
+# (`analysis/`), notebook 09's tasks (`envs/`), tooling for many runs (`experiments/`) and
+# the course's own helpers (`course/`). Reading the top level is reading DDPG.
 
 # %% [markdown]
 # ## Summary

@@ -51,9 +51,9 @@ import numpy as np
 from IPython.display import Image, display
 
 from ddpg_tf import DDPGAgent, plot_rewards, train
-from ddpg_tf.bias import replayed_states_bias
+from ddpg_tf.analysis.bias import replayed_states_bias
 from ddpg_tf.course import budget, is_quick, run_dir
-from ddpg_tf.diagnostics import LearningDiagnostics
+from ddpg_tf.analysis.diagnostics import LearningDiagnostics
 
 NUM_EPISODES = budget(200, 3)  # the tutorial's 200; 3 when the tests run in quick mode
 EVAL_EVERY = budget(10, 1)  # noise-free evaluation episodes every 10 training episodes
@@ -298,7 +298,7 @@ for label, records in (("tau = 0.005", diagnostics.records[:len(broken_diagnosti
           f"mean Q first {q[0]:7.1f}, last {q[-1]:7.1f}, lowest {q.min():7.1f}, highest {q.max():7.1f}")
 
 # %% [markdown]
-# Is that mean $Q$ right about the bad policy? `ddpg_tf.bias.replayed_states_bias`
+# Is that mean $Q$ right about the bad policy? `ddpg_tf.analysis.bias.replayed_states_bias`
 # (notebook 10) starts a noise-free rollout of the `tau = 1` agent's policy at each of a batch of
 # states from its own buffer, and compares its critic's estimate at those states with the
 # discounted return the policy really collects from them:

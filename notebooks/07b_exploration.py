@@ -59,7 +59,7 @@ import numpy as np
 from ddpg_tf import DDPGAgent
 from ddpg_tf.course import budget, is_quick, load_or_run, on_step_grid, run_dir
 from ddpg_tf.fast import policy_snapshot
-from ddpg_tf.evaluation import train_and_test
+from ddpg_tf.analysis.evaluation import train_and_test
 from ddpg_tf.noise import GaussianNoise, OrnsteinUhlenbeckNoise
 
 print("quick mode" if is_quick() else "full mode", "- artifacts in", run_dir())
@@ -208,7 +208,7 @@ for kind in ("none", "Gaussian", "OU", "uniform random"):
 # range $[-1, 1]$). Everything else is the tutorial's default. Each run trains with 50
 # gradient steps every 50 environment steps (as many updates as one per step), runs
 # noise-free evaluation episodes during training, and ends with 10 noise-free test
-# episodes from start states it never saw (`ddpg_tf.evaluation.train_and_test`).
+# episodes from start states it never saw (`ddpg_tf.analysis.evaluation.train_and_test`).
 #
 # On the mountain car a control joins them: Gaussian noise as large as OU's over an
 # episode (`sigma` = `OU_RMS`, above), with and without warm-up, 3 seeds: 6 more runs. If OU

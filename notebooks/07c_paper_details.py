@@ -74,7 +74,7 @@ import numpy as np
 
 from ddpg_tf import DDPGAgent, train
 from ddpg_tf.course import budget, is_quick, load_or_run, on_step_grid, run_dir
-from ddpg_tf.evaluation import train_and_test
+from ddpg_tf.analysis.evaluation import train_and_test
 from ddpg_tf.fast import FastDDPGAgent
 
 print("quick mode" if is_quick() else "full mode", "- artifacts in", run_dir())
@@ -107,7 +107,7 @@ print(f"weight decay's penalty on the untrained critic, 0.01 * sum(w**2) over it
 # Three settings (the default, the paper's output layers alone, the paper's weight decay
 # alone) on two tasks, 5 seeds each: 30 runs of 20 000 environment steps, with 50 gradient
 # steps every 50 environment steps, noise-free evaluation episodes during training and
-# 10 noise-free test episodes at the end (`ddpg_tf.evaluation.train_and_test`).
+# 10 noise-free test episodes at the end (`ddpg_tf.analysis.evaluation.train_and_test`).
 # Pendulum-v1 uses the tutorial's settings; Reacher-v5 (a MuJoCo two-joint arm, 50-step
 # episodes, notebook 09) uses those of `benchmarks/environments.py` (noise 0.1, 5 000
 # random warm-up steps) at a smaller budget than its 50 000 steps.

@@ -32,7 +32,7 @@
 #    made into a real environment, where DDPG is measured against every fixed
 #    setting on a grid.
 #
-# The two custom environments live in `ddpg_tf/envs.py`; importing it registers
+# The two custom environments live in `ddpg_tf/envs/applications.py`; importing it registers
 # them with gymnasium. All timings below are from one full run (about 24 minutes in
 # all, most of it the training runs whose times are printed) on a 2-core AMD EPYC CPU,
 # with no other training beside it; as everywhere in the course, the digits are this

@@ -45,8 +45,9 @@
 # with $h = (a_\text{high} - a_\text{low}) / 2$ the action half-range. Without smoothing
 # $a' = \mu'(s')$, and with a single critic the minimum is just $Q'(s', a')$.
 #
-# In `ddpg_tf` TD3 is `TD3Agent` (`ddpg_tf/td3.py`), a `DDPGAgent` with its own `train_step`,
-# `bellman_targets` and `critic_loss`. Each change is an option that can be switched on alone:
+# In `ddpg_tf` TD3 is `TD3Agent` (`ddpg_tf/algorithms/td3.py`), a `DDPGAgent` that overrides only
+# the hooks its changes touch: `target_actions` (smoothing), `target_q` (the smaller of two target
+# critics), `critic_loss` (both critics regress) and `train_step` (the delay). Each change is an option that can be switched on alone:
 # `twin_critics=True`, `target_policy_noise=0.2` ($\tilde\sigma$, with `target_noise_clip=0.5`,
 # $c$, both as fractions of the action half-range $h$), `policy_delay=2`. With all three off the agent is
 # the tutorial's DDPG, to the last digit. `make_agent(env, **options)` picks the class from the
@@ -64,7 +65,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from ddpg_tf import DDPGAgent, make_agent, test_agent, train
-from ddpg_tf.bias import BiasProbe, estimate_and_return
+from ddpg_tf.analysis.bias import BiasProbe, estimate_and_return
 from ddpg_tf.course import budget, is_quick
 
 print("quick mode" if is_quick() else "full mode")
@@ -85,7 +86,7 @@ print("quick mode" if is_quick() else "full mode")
 # One detail matters on Pendulum: its episodes are cut after 200 steps, but the critic
 # bootstraps through that cut (notebook 04), so it estimates the return of an episode
 # that goes on. The true return is therefore measured on rollouts of $T = 1000$ steps
-# ($\gamma^{1000}$ is about $4 \cdot 10^{-5}$: what comes after is negligible). `ddpg_tf.bias` does
+# ($\gamma^{1000}$ is about $4 \cdot 10^{-5}$: what comes after is negligible). `ddpg_tf.analysis.bias` does
 # exactly this (`estimate_and_return`), and `BiasProbe` repeats it every few episodes of
 # training. Here it is on an untrained agent, whose critic knows nothing yet:
 

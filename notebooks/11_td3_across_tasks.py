@@ -42,7 +42,7 @@
 # The runs of sections 1 to 4 take minutes each, so they are the ones the README's results
 # table reports: `benchmarks/environments.py` trained them, and wrote everything they
 # measured into `benchmarks/results/environments.json`. Each run records, besides its training
-# returns and its final test episodes, a bias probe (`ddpg_tf.bias.BiasProbe`: a few fixed
+# returns and its final test episodes, a bias probe (`ddpg_tf.analysis.bias.BiasProbe`: a few fixed
 # start states, every 10 training episodes) and an evaluation (5 noise-free episodes every 20
 # training episodes). Neither changes the training run, and their time is kept apart from the
 # training time. This notebook reads those records; to make them again (same seeds, same
@@ -374,7 +374,7 @@ for env_id in ("Pendulum-v1", "LunarLander-v3", "BipedalWalker-v3"):
 # ## 5. At the zoo's budgets and settings
 #
 # `benchmarks/published_budgets.py` trains DDPG and TD3 with the presets of
-# `ddpg_tf.presets`: rl-baselines3-zoo's published settings for each task (the same for both
+# `ddpg_tf.experiments.presets`: rl-baselines3-zoo's published settings for each task (the same for both
 # algorithms but for TD3's three changes) at the zoo's step budget, then tests each final
 # policy on 100 noise-free episodes. Each finished run is a small file in
 # `benchmarks/results/published/`; this section reads them. The zoo's figure is one trained
@@ -382,7 +382,7 @@ for env_id in ("Pendulum-v1", "LunarLander-v3", "BipedalWalker-v3"):
 # the same way, and the seeds together as the mean of their means.
 
 # %%
-from ddpg_tf.presets import preset
+from ddpg_tf.experiments.presets import preset
 
 PUBLISHED = Path("..") / "benchmarks" / "results" / "published"
 everything = [json.loads(path.read_text()) for path in sorted(PUBLISHED.glob("*.json"))]
@@ -449,7 +449,7 @@ plt.show()
 # ### How far a few seeds can rank the two
 #
 # The field's way to compare algorithms over a few runs is rliable's (Agarwal et al. 2021,
-# `ddpg_tf.comparison`): the interquartile mean (IQM) of the runs' scores, with a 95 %
+# `ddpg_tf.analysis.comparison`): the interquartile mean (IQM) of the runs' scores, with a 95 %
 # stratified-bootstrap interval, and the probability of improvement $P(X > Y)$, the chance
 # that a run of X scores above a run of Y, with its interval. Here a run's score is its
 # seed's mean test return. A sentence in this course says one algorithm *beats* another
@@ -458,7 +458,7 @@ plt.show()
 # narrow to trust (three seeds that never overlap give $[1.0, 1.0]$).
 
 # %%
-from ddpg_tf.comparison import iqm, probability_of_improvement, verdict
+from ddpg_tf.analysis.comparison import iqm, probability_of_improvement, verdict
 
 
 def seed_means(found):
@@ -551,7 +551,7 @@ for record in final_bias:
 # Our TD3 is level with the zoo's TD3 on both Box2D tasks; our DDPG's seeds fall short of the
 # zoo's DDPG on average on both. The settings are not the difference: the zoo keeps each
 # trained agent beside the configuration it was trained with (DLR-RM/rl-trained-agents), and
-# those files hold the v1.0 entries that `ddpg_tf.presets` copies. The LunarLander agent's
+# those files hold the v1.0 entries that `ddpg_tf.experiments.presets` copies. The LunarLander agent's
 # saved model also says what software trained it: Stable-Baselines3's 1.0 release candidate
 # on gym's `LunarLanderContinuous-v2`, with `remove_time_limit_termination=False`, so every
 # time-limit cut-off went into its buffer as terminal: the tutorial's mistake that

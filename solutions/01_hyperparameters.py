@@ -44,8 +44,8 @@ from IPython.display import display
 
 from ddpg_tf import DDPGAgent, test_agent, train
 from ddpg_tf.course import budget
-from ddpg_tf.exercise import check, check_tested, runs_recorded, update_every_used
-from ddpg_tf.sweep import plot_sweep, summarise
+from ddpg_tf.course.exercise import check, check_tested, runs_recorded, update_every_used
+from ddpg_tf.experiments.sweep import plot_sweep, summarise
 
 EPISODES = budget(40, 1)
 TEST_EPISODES = budget(5, 3)  # the quick mode's check still needs three: a mean, a median and a sum differ
@@ -291,8 +291,8 @@ if records is not None:
 # ## Scaling the sweep out
 #
 # The loop above runs one trial after another, which is right for a laptop and for
-# learning. The same sweep is in the package as `ddpg_tf.sweep.sweep(VALUES, SEEDS)`, and
-# on **Ray Tune** as `ddpg_tf.tune.tune_sweep(VALUES, SEEDS)`, which returns the same
+# learning. The same sweep is in the package as `ddpg_tf.experiments.sweep.sweep(VALUES, SEEDS)`, and
+# on **Ray Tune** as `ddpg_tf.experiments.tune.tune_sweep(VALUES, SEEDS)`, which returns the same
 # records (a seed gives the same result on either). Ray is an optional extra:
 #
 # ```bash

@@ -42,8 +42,8 @@ import numpy as np
 
 from ddpg_tf import DDPGAgent, moving_average, test_agent, train
 from ddpg_tf.course import budget, is_quick
-from ddpg_tf.exercise import check, check_tested, name_the_mistake, runs_recorded, update_every_used
-from ddpg_tf.exercise_agents import UNEVEN_BOUNDS_ID, check_agent
+from ddpg_tf.course.exercise import check, check_tested, name_the_mistake, runs_recorded, update_every_used
+from ddpg_tf.course.exercise_agents import UNEVEN_BOUNDS_ID, check_agent
 from ddpg_tf.fast import policy_snapshot
 
 # %% [markdown]

@@ -45,8 +45,8 @@ import numpy as np
 
 from ddpg_tf import DDPGAgent, make_agent, moving_average, test_agent, train
 from ddpg_tf.course import budget
-from ddpg_tf.exercise import check, name_the_mistake
-from ddpg_tf.exercise_agents import check_agent
+from ddpg_tf.course.exercise import check, name_the_mistake
+from ddpg_tf.course.exercise_agents import check_agent
 
 # %% [markdown]
 # ## Task 1: a sum tree

@@ -37,8 +37,8 @@ import numpy as np
 
 from ddpg_tf import DDPGAgent, train
 from ddpg_tf.course import budget
-from ddpg_tf.exercise import check, name_the_mistake, needs_numpy
-from ddpg_tf.exercise_agents import UNEVEN_BOUNDS_ID, check_agent, perturb_targets
+from ddpg_tf.course.exercise import check, name_the_mistake, needs_numpy
+from ddpg_tf.course.exercise_agents import UNEVEN_BOUNDS_ID, check_agent, perturb_targets
 
 # %% [markdown]
 # ## Task 1: Q against the action

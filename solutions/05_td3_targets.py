@@ -37,8 +37,8 @@ import tensorflow as tf
 
 from ddpg_tf import DDPGAgent, make_agent, train
 from ddpg_tf.course import budget
-from ddpg_tf.exercise import check, name_the_mistake, needs_numpy, shapes_in
-from ddpg_tf.exercise_agents import check_agent, fill, perturb_targets, stored
+from ddpg_tf.course.exercise import check, name_the_mistake, needs_numpy, shapes_in
+from ddpg_tf.course.exercise_agents import check_agent, fill, perturb_targets, stored
 
 # %% [markdown]
 # ## Task 1: the clipped double-Q target

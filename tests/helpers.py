@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ddpg_tf import DDPGAgent
-from ddpg_tf.agents import make_agent_for
+from ddpg_tf.algorithms.factory import make_agent_for
 
 
 def agent_with_transitions(transitions: int = 64, hidden_units=(16, 8), data_seed: int = 0, terminal_every: int = 0,

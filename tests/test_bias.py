@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from ddpg_tf import DDPGAgent, train
-from ddpg_tf.bias import BiasProbe, estimate_and_return
+from ddpg_tf.analysis.bias import BiasProbe, estimate_and_return
 
 
 def test_the_true_return_is_the_discounted_sum_of_the_noise_free_rollout():
@@ -37,7 +37,7 @@ def test_the_probe_records_during_training_without_changing_it():
 
 
 def test_the_target_estimate_is_the_smaller_twin_and_rollouts_average():
-    from ddpg_tf.td3 import TD3Agent
+    from ddpg_tf.algorithms.td3 import TD3Agent
 
     agent = TD3Agent(3, 1, 2.0, hidden_units=(16,), seed=0)
     measured = estimate_and_return(agent, "Pendulum-v1", [5, 6], horizon=50, rollouts=2, smoothed=True)
@@ -63,7 +63,7 @@ def test_random_dynamics_are_averaged_over_rollouts():
 
 
 def test_the_bias_at_replayed_states_starts_each_rollout_there():
-    from ddpg_tf.bias import replayed_states_bias
+    from ddpg_tf.analysis.bias import replayed_states_bias
 
     agent = DDPGAgent(3, 1, 2.0, hidden_units=(16,), seed=0)
     theta, speed = 2.5, -1.0
@@ -100,7 +100,7 @@ def test_rollouts_side_by_side_stop_where_each_episode_ends():
 
 
 def test_the_probe_measures_replayed_states_without_changing_the_run():
-    from ddpg_tf.td3 import TD3Agent
+    from ddpg_tf.algorithms.td3 import TD3Agent
 
     env = gym.make("Pendulum-v1")
     histories, probes = [], []

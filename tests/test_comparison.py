@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from ddpg_tf.comparison import as_scores, iqm, probability_of_improvement, verdict
+from ddpg_tf.analysis.comparison import as_scores, iqm, probability_of_improvement, verdict
 
 REPS = 300  # enough for the checks below, and quick
 

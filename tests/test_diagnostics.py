@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from ddpg_tf import DDPGAgent, train
-from ddpg_tf.diagnostics import LearningDiagnostics, mean_replayed_q
+from ddpg_tf.analysis.diagnostics import LearningDiagnostics, mean_replayed_q
 
 
 def run(with_diagnostics):

@@ -70,7 +70,7 @@ def test_bad_evaluation_settings_are_refused():
 
 
 def test_train_and_test_measures_evaluations_and_bias_without_changing_the_run():
-    from ddpg_tf.evaluation import train_and_test
+    from ddpg_tf.analysis.evaluation import train_and_test
 
     settings = dict(hyperparameters={"hidden_units": (32, 32)}, episodes=4, test_episodes=2, batch_size=32)
     plain = train_and_test("Pendulum-v1", 3, **settings)

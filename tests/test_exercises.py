@@ -7,8 +7,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from ddpg_tf.exercise import agents_made, check, is_done, name_the_mistake, needs_numpy, runs_recorded, shapes_in
-from ddpg_tf.exercise_agents import check_agent, fill, perturb_targets, stored
+from ddpg_tf.course.exercise import agents_made, check, is_done, name_the_mistake, needs_numpy, runs_recorded, shapes_in
+from ddpg_tf.course.exercise_agents import check_agent, fill, perturb_targets, stored
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "tools"))

@@ -11,7 +11,7 @@ import tensorflow as tf
 from helpers import agent_with_transitions, weights_of
 
 from ddpg_tf import DDPGAgent, TD3Agent, train
-from ddpg_tf.agents import agent_class, make_agent
+from ddpg_tf.algorithms.factory import agent_class, make_agent
 from ddpg_tf.fast import FastDDPGAgent, FastPrioritizedDDPGAgent, FastTD3Agent
 
 TD3 = {"twin_critics": True, "target_policy_noise": 0.2, "policy_delay": 2}

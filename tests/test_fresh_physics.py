@@ -1,4 +1,4 @@
-"""ddpg_tf.fresh_physics: with a new Box2D world at each reset, a fresh environment repeats a long-lived one."""
+"""ddpg_tf.envs.fresh_physics: with a new Box2D world at each reset, a fresh environment repeats a long-lived one."""
 
 from __future__ import annotations
 
@@ -6,8 +6,8 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
-from ddpg_tf.fresh_physics import FreshPhysicsOnReset
-from ddpg_tf.training import environment_generators, restore_environment_generators
+from ddpg_tf.callbacks import environment_generators, restore_environment_generators
+from ddpg_tf.envs.fresh_physics import FreshPhysicsOnReset
 
 
 def observations_after_history(fresh_physics: bool) -> tuple[np.ndarray, np.ndarray]:

@@ -5,7 +5,7 @@ import pytest
 from helpers import agent_with_transitions, weights_of
 
 from ddpg_tf import DDPGAgent, ParameterNoise, PrioritizedReplayBuffer, SumTree
-from ddpg_tf.prioritized_replay import WeightedBatch
+from ddpg_tf.algorithms.prioritized_replay import WeightedBatch
 
 
 def test_sum_tree_nodes_are_sums_of_their_children():

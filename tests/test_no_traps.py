@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from ddpg_tf import Batch, DDPGAgent, PrioritizedReplayBuffer, ReplayBuffer, record_episode, test_agent, train
-from ddpg_tf.cli import main
+from ddpg_tf.experiments.cli import main
 from ddpg_tf.hyperparameters import Hyperparameters
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -200,7 +200,7 @@ def test_command_line_hyperparameters_reach_the_agent(capsys, tmp_path):
 
 
 def test_the_agent_the_saved_config_and_the_sweep_share_one_list_of_names():
-    from ddpg_tf.sweep import sweep_trials
+    from ddpg_tf.experiments.sweep import sweep_trials
 
     agent = DDPGAgent(3, 1, 2.0, hidden_units=(8,))
     assert set(agent.hyperparameters) == set(Hyperparameters.names())
@@ -213,7 +213,7 @@ def test_the_agent_the_saved_config_and_the_sweep_share_one_list_of_names():
 
 
 def test_the_sweep_runs_each_distinct_setting_once(monkeypatch):
-    from ddpg_tf import sweep as sweep_module
+    from ddpg_tf.experiments import sweep as sweep_module
 
     calls = []
 

@@ -10,11 +10,16 @@ import numpy as np
 import pytest
 import tensorflow as tf
 
-from ddpg_tf import DDPGAgent, TD3Agent, train
-from ddpg_tf.fast import FastDDPGAgent, FastTD3Agent
+from ddpg_tf import DDPGAgent, PrioritizedDDPGAgent, TD3Agent, train
+from ddpg_tf.agent import Losses
+from ddpg_tf.algorithms.prioritized_replay import PrioritizedReplay
+from ddpg_tf.fast import FastDDPGAgent, FastPrioritizedDDPGAgent, FastTD3Agent
+from ddpg_tf.training import compiled_sizes
 
 EPISODES, STEPS, BATCH = 2, 60, 16
-COMPILED_HOOKS = ("bellman_targets", "critic_loss", "actor_loss", "update_target_networks")
+COMPILED_HOOKS = ("train_step", "critic_step", "actor_step", "bellman_targets", "target_actions", "target_q",
+                  "critic_loss", "actor_loss", "update_target_networks")  # fmt: skip
+ACTOR_HOOKS = ("actor_step", "actor_loss", "update_target_networks")  # TD3 runs them every policy_delay steps
 
 
 def counting(base: type) -> type:
@@ -23,7 +28,7 @@ def counting(base: type) -> type:
     class Counting(base):
         def __init__(self, *args, **kwargs):
             super().__init__(*args, **kwargs)
-            self.runs = {name: tf.Variable(0, dtype=tf.int64) for name in COMPILED_HOOKS}
+            self.runs = {name: tf.Variable(0, dtype=tf.int64) for name in (*COMPILED_HOOKS, "train_steps")}
             self.python_calls = {"get_action": 0, "update": 0}
 
         def get_action(self, state, add_noise=True):
@@ -34,9 +39,33 @@ def counting(base: type) -> type:
             self.python_calls["update"] += 1
             return super().update(batch_size, steps)
 
+        def train_step(self, batch):
+            self.runs["train_step"].assign_add(1)
+            return super().train_step(batch)
+
+        def train_steps(self, batches):
+            self.runs["train_steps"].assign_add(1)
+            return super().train_steps(batches)
+
+        def critic_step(self, batch):
+            self.runs["critic_step"].assign_add(1)
+            return super().critic_step(batch)
+
+        def actor_step(self, states):
+            self.runs["actor_step"].assign_add(1)
+            return super().actor_step(states)
+
         def bellman_targets(self, rewards, next_states, dones):
             self.runs["bellman_targets"].assign_add(1)
             return super().bellman_targets(rewards, next_states, dones)
+
+        def target_actions(self, next_states):
+            self.runs["target_actions"].assign_add(1)
+            return super().target_actions(next_states)
+
+        def target_q(self, next_states, actions):
+            self.runs["target_q"].assign_add(1)
+            return super().target_q(next_states, actions)
 
         def critic_loss(self, batch, targets):
             self.runs["critic_loss"].assign_add(1)
@@ -53,28 +82,57 @@ def counting(base: type) -> type:
     return Counting
 
 
-@pytest.mark.parametrize("base", [DDPGAgent, FastDDPGAgent])
-@pytest.mark.parametrize("update_every", [1, 10])
+def expected_counts(update_every):
+    """(update calls, calls that learned, gradient steps) in EPISODES episodes of STEPS steps."""
+    total = EPISODES * STEPS
+    if update_every == "episode":  # the first episode already fills a batch: every call learns
+        calls = EPISODES * len(compiled_sizes(STEPS))
+        return calls, calls, total
+    if update_every == 1:
+        return total, total - BATCH + 1, total - BATCH + 1
+    return total // update_every, total // update_every - 1, (total // update_every - 1) * update_every
+
+
+@pytest.mark.parametrize("base", [DDPGAgent, FastDDPGAgent, PrioritizedDDPGAgent, FastPrioritizedDDPGAgent])
+@pytest.mark.parametrize("update_every", [1, 10, "episode"])
 def test_every_hook_runs_in_train(base, update_every):
     env = gym.make("Pendulum-v1")
     agent = counting(base).from_env(env, hidden_units=(8,), seed=0)
     train(agent, env, EPISODES, max_steps=STEPS, batch_size=BATCH, update_every=update_every, verbose=False)
-    total = EPISODES * STEPS
-    gradient_steps = (total - BATCH + 1) if update_every == 1 else (total // update_every - 1) * update_every
-    assert agent.python_calls == {"get_action": total, "update": total // update_every}
-    assert {name: int(count.numpy()) for name, count in agent.runs.items()} == dict.fromkeys(COMPILED_HOOKS,
-                                                                                              gradient_steps)
+    calls, learned, gradient_steps = expected_counts(update_every)
+    assert agent.python_calls == {"get_action": EPISODES * STEPS, "update": calls}
+    runs = {name: int(count.numpy()) for name, count in agent.runs.items()}
+    assert runs.pop("train_steps") == (0 if issubclass(base, PrioritizedReplay) else learned)  # see below
+    assert runs == dict.fromkeys(COMPILED_HOOKS, gradient_steps)
+    # Prioritized replay runs its own weighted loop (it needs each step's TD errors), so an
+    # override of train_steps does not reach it; every hook of the step itself does.
 
 
 @pytest.mark.parametrize("base", [TD3Agent, FastTD3Agent])
-def test_td3_runs_the_actor_hooks_every_policy_delay_steps(base):
+@pytest.mark.parametrize("update_every", [1, 10])
+def test_td3_runs_the_actor_hooks_every_policy_delay_steps(base, update_every):
     env = gym.make("Pendulum-v1")
     agent = counting(base).from_env(env, hidden_units=(8,), seed=0)  # the paper's delay of 2
-    train(agent, env, EPISODES, max_steps=STEPS, batch_size=BATCH, update_every=10, verbose=False)
+    train(agent, env, EPISODES, max_steps=STEPS, batch_size=BATCH, update_every=update_every, verbose=False)
     runs = {name: int(count.numpy()) for name, count in agent.runs.items()}
-    steps = (EPISODES * STEPS // 10 - 1) * 10
-    assert runs == {"bellman_targets": steps, "critic_loss": steps, "actor_loss": steps // 2,
-                    "update_target_networks": steps // 2}  # fmt: skip
+    steps = expected_counts(update_every)[2]
+    assert runs.pop("train_steps") == expected_counts(update_every)[1]
+    assert runs == {name: steps // 2 if name in ACTOR_HOOKS else steps for name in COMPILED_HOOKS}
+
+
+@pytest.mark.parametrize("base", [DDPGAgent, FastDDPGAgent])
+@pytest.mark.parametrize("update_every", [1, 10])
+def test_an_overridden_train_step_is_what_trains(base, update_every):
+    class CriticOnly(base):
+        def train_step(self, batch):  # the critic learns; the actor and the targets stay as built
+            return Losses(self.critic_step(batch), 0.0)
+
+    env = gym.make("Pendulum-v1")
+    agent = CriticOnly.from_env(env, hidden_units=(8,), seed=0)
+    actor, critic = [w.copy() for w in agent.actor.get_weights()], [w.copy() for w in agent.critic.get_weights()]
+    train(agent, env, EPISODES, max_steps=STEPS, batch_size=BATCH, seed=0, update_every=update_every, verbose=False)
+    assert all(np.array_equal(a, b) for a, b in zip(actor, agent.actor.get_weights(), strict=True))
+    assert not all(np.array_equal(a, b) for a, b in zip(critic, agent.critic.get_weights(), strict=True))
 
 
 @pytest.mark.parametrize("update_every", [1, 10])

@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 
 from ddpg_tf import train
-from ddpg_tf.agents import make_agent, make_agent_for
-from ddpg_tf.evaluation import train_and_test
-from ddpg_tf.presets import PRESETS, preset
+from ddpg_tf.algorithms.factory import make_agent, make_agent_for
+from ddpg_tf.analysis.evaluation import train_and_test
+from ddpg_tf.experiments.presets import PRESETS, preset
 from ddpg_tf.training import compiled_sizes
 from tests.helpers import fill, weights_of
 
@@ -197,7 +197,7 @@ def test_a_resumed_run_goes_on_as_the_uninterrupted_one(tmp_path):
 
 def test_a_preset_can_store_time_outs_as_terminal():
     """The zoo's SB3 1.0 runs' handling, as an option: recorded, and the cut-offs change what the critic learns."""
-    from ddpg_tf.presets import run_preset
+    from ddpg_tf.experiments.presets import run_preset
 
     small = {"hidden_units": (8, 8), "learning_starts": 100, "jit_compile": False}
     default = run_preset("zoo-ddpg-Pendulum", 0, total_steps=400, test_episodes=1, **small)
@@ -214,9 +214,9 @@ def test_the_final_bias_is_the_trained_agents(tmp_path, name):
     import sys
     from pathlib import Path
 
-    from ddpg_tf.bias import estimate_and_return
+    from ddpg_tf.analysis.bias import estimate_and_return
     from ddpg_tf.checkpoints import load_checkpoint
-    from ddpg_tf.presets import run_preset
+    from ddpg_tf.experiments.presets import run_preset
 
     sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "benchmarks"))
     import final_bias

@@ -1,13 +1,13 @@
-"""Independent runs side by side (``ddpg_tf.runner``): a seed's numbers whichever worker ran it."""
+"""Independent runs side by side (``ddpg_tf.experiments.runner``): a seed's numbers whichever worker ran it."""
 
 import os
 from pathlib import Path
 
 import pytest
 
-from ddpg_tf.evaluation import train_and_test
-from ddpg_tf.runner import run_jobs
-from ddpg_tf.threads import intra_op_threads
+from ddpg_tf.analysis.evaluation import train_and_test
+from ddpg_tf.experiments.runner import run_jobs
+from ddpg_tf.experiments.threads import intra_op_threads
 
 TINY = {"env_id": "Pendulum-v1", "episodes": 2, "test_episodes": 1, "update_every": 50, "batch_size": 16,
         "hyperparameters": {"hidden_units": (8, 8), "jit_compile": False}}  # fmt: skip
@@ -51,8 +51,8 @@ def test_ray_backend_runs_each_call_on_the_thread_count_given():
 SCRIPT = """
 import signal, sys
 signal.signal(signal.SIGINT, signal.default_int_handler)  # as in a terminal, even when started in the background
-from ddpg_tf.evaluation import train_and_test
-from ddpg_tf.runner import run_jobs
+from ddpg_tf.analysis.evaluation import train_and_test
+from ddpg_tf.experiments.runner import run_jobs
 if __name__ == "__main__":
     jobs = [{"env_id": "Pendulum-v1", "seed": seed, "episodes": 500, "test_episodes": 1, "update_every": 50,
              "hyperparameters": {"hidden_units": (8, 8), "jit_compile": False},
@@ -99,7 +99,7 @@ WRAPPING_SCRIPT = """
 import signal, sys, time
 from pathlib import Path
 signal.signal(signal.SIGINT, signal.default_int_handler)
-from ddpg_tf.runner import run_jobs
+from ddpg_tf.experiments.runner import run_jobs
 
 
 def wrapping_job(marker, seconds):

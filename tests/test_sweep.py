@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from ddpg_tf.sweep import evaluate_config, plot_sweep, summarise, sweep, sweep_trials
+from ddpg_tf.experiments.sweep import evaluate_config, plot_sweep, summarise, sweep, sweep_trials
 
 ROOT = Path(__file__).resolve().parent.parent
 TINY = {"episodes": 2, "test_episodes": 1, "update_every": 50}

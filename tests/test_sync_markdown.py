@@ -22,11 +22,13 @@ def test_prose_edits_reach_the_ipynb_and_the_outputs_stay(tmp_path):
     notebook = jupytext.read(script)
     notebook.cells[1].outputs = [nbformat.v4.new_output("stream", name="stdout", text="1\n")]
     notebook.cells[1].execution_count = 7
+    notebook.cells[0].id = "prose-0"
     nbformat.write(notebook, tmp_path / "a.ipynb")
     pair(tmp_path, "New words.")
     assert sync(script) is True
     stored = nbformat.read(tmp_path / "a.ipynb", as_version=4)
     assert stored.cells[0].source == "New words."
+    assert stored.cells[0].id == "prose-0"  # kept: the .ipynb's diff shows the edit and nothing else
     assert stored.cells[1].outputs[0].text == "1\n" and stored.cells[1].execution_count == 7
     assert sync(script) is False  # in step now
 

@@ -7,7 +7,7 @@ import tensorflow as tf
 from helpers import agent_with_transitions
 
 from ddpg_tf import DDPGAgent, TD3Agent, train
-from ddpg_tf.cli import main
+from ddpg_tf.experiments.cli import main
 from ddpg_tf.hyperparameters import Hyperparameters
 
 SMALL = {"hidden_units": (16, 8), "seed": 0}

@@ -14,8 +14,8 @@ from pathlib import Path
 import pytest
 import tensorflow as tf
 
-from ddpg_tf.sweep import evaluate_config
-from ddpg_tf.threads import intra_op_threads, schedulable_cpus, use_intra_op_threads
+from ddpg_tf.experiments.sweep import evaluate_config
+from ddpg_tf.experiments.threads import intra_op_threads, schedulable_cpus, use_intra_op_threads
 
 ROOT = Path(__file__).resolve().parent.parent
 TINY = {"episodes": 2, "test_episodes": 1, "update_every": 50}
@@ -23,12 +23,12 @@ TINY = {"episodes": 2, "test_episodes": 1, "update_every": 50}
 CHILD = """
 import json, os, sys
 import tensorflow as tf
-from ddpg_tf.threads import intra_op_threads, use_intra_op_threads
+from ddpg_tf.experiments.threads import intra_op_threads, use_intra_op_threads
 if {threads!r} is not None:
     use_intra_op_threads({threads!r})
 row = {{"reported": intra_op_threads()}}
 if {run!r}:
-    from ddpg_tf.sweep import evaluate_config
+    from ddpg_tf.experiments.sweep import evaluate_config
     row.update(evaluate_config({{"tau": 0.005}}, 0, **{tiny!r}))
 else:
     tf.function(lambda a: tf.matmul(a, a), jit_compile=True)(tf.ones((64, 64))).numpy()

@@ -106,7 +106,7 @@ def test_command_line_help():
 
 
 def test_episode_limit_defaults_to_the_environments_time_limit():
-    from ddpg_tf.training import episode_limit
+    from ddpg_tf.episodes import episode_limit
 
     assert episode_limit(gym.make("Pendulum-v1")) == 200  # the tutorial's max_steps
     assert episode_limit(gym.make("LunarLander-v3", continuous=True), None) == 1000
@@ -147,7 +147,7 @@ def test_progress_bar_is_off_by_default_in_a_log_file(monkeypatch):
 
 
 def test_callbacks_see_every_episode_and_the_end_also_after_ctrl_c(countdown_env):
-    from ddpg_tf.training import Callback
+    from ddpg_tf.callbacks import Callback
 
     class Recorder(Callback):
         def __init__(self):

@@ -7,8 +7,8 @@ count gives other digits, so the trial's own count is checked too, which tells o
 
 import pytest
 
-from ddpg_tf.sweep import sweep
-from ddpg_tf.threads import intra_op_threads
+from ddpg_tf.experiments.sweep import sweep
+from ddpg_tf.experiments.threads import intra_op_threads
 
 ray = pytest.importorskip("ray", reason="Ray is the optional extra: pip install -r requirements-ray.txt")
 
@@ -16,7 +16,7 @@ TINY = {"episodes": 2, "test_episodes": 1, "update_every": 50}
 
 
 def test_ray_tune_sweep_gives_the_local_sweeps_records(tmp_path):
-    from ddpg_tf.tune import tune_sweep
+    from ddpg_tf.experiments.tune import tune_sweep
 
     values = {"tau": [0.005, 0.05]}
     on_ray = tune_sweep(values, [0], cpus_per_trial=1, storage_path=tmp_path, **TINY)

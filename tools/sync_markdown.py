@@ -28,6 +28,7 @@ def sync(script: Path) -> bool:
     if [cell.source for cell in old_code] != [cell.source for cell in new_code]:
         raise SystemExit(f"{script}: its code cells differ from {paired.name}'s: run it again instead")
     code = iter(old_code)
+    old_prose = iter([cell for cell in stored.cells if cell.cell_type != "code"])
     cells = []
     for cell in text.cells:
         if cell.cell_type == "code":
@@ -35,6 +36,9 @@ def sync(script: Path) -> bool:
         else:
             kept = nbformat.v4.new_markdown_cell(cell.source) if cell.cell_type == "markdown" else cell
             kept.metadata = cell.metadata
+            previous = next(old_prose, None)
+            if previous is not None and "id" in previous:
+                kept.id = previous.id  # the n-th prose cell keeps its id: the diff shows the edit only
             cells.append(kept)
     changed = [c.source for c in cells] != [c.source for c in stored.cells]
     if changed:

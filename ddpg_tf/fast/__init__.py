@@ -1,6 +1,6 @@
 """Agents that give the readable agents' numbers faster; see ``ddpg_tf/fast/agent.py``.
 
-The readable core (``ddpg_tf.agent``, ``ddpg_tf.td3``) imports nothing from here.
+The readable core (``ddpg_tf.agent``, ``ddpg_tf.algorithms.td3``) imports nothing from here.
 """
 
 from ddpg_tf.fast.agent import FastAgent, FastDDPGAgent, FastPrioritizedDDPGAgent, FastTD3Agent

@@ -26,15 +26,15 @@ import numpy as np
 import tensorflow as tf
 
 from ddpg_tf.agent import DDPGAgent, Losses
+from ddpg_tf.algorithms.prioritized_replay import PrioritizedReplay
+from ddpg_tf.algorithms.td3 import TD3Agent
 from ddpg_tf.checks import as_vector
 from ddpg_tf.fast.compiled import CompiledFunctions
-from ddpg_tf.fast.numpy_policy import numpy_forward
+from ddpg_tf.fast.numpy_policy import mirrors, numpy_forward
 from ddpg_tf.fast.split_gradient import SplitGradientCritic
 from ddpg_tf.fast.staging import InputStaging
 from ddpg_tf.networks import Critic, build_critic
-from ddpg_tf.prioritized_replay import PrioritizedReplay
 from ddpg_tf.replay_buffer import ReplayBuffer
-from ddpg_tf.td3 import TD3Agent
 
 
 class NewestReplayBuffer(ReplayBuffer):
@@ -55,8 +55,11 @@ class FastAgent:
     def __init__(self, *args: Any, **kwargs: Any) -> None:
         super().__init__(*args, **kwargs)
         self._inputs = InputStaging()
-        self._compiled = CompiledFunctions(self._compiled_table(), self.config.jit_compile)
         self.numpy_acting = False  # set by start_training: act through a numpy copy between grouped updates
+
+    def _compile(self) -> None:
+        super()._compile()
+        self._compiled = CompiledFunctions(self._compiled_table(), self.config.jit_compile)
         self._snapshot: Callable[[np.ndarray], np.ndarray] | None = None
         self._prepared: tuple[np.ndarray, np.ndarray] | None = None  # (state, the updated actor's action there)
 
@@ -89,7 +92,9 @@ class FastAgent:
         return self.buffer.sample_batches(num_batches, batch_size).packed()
 
     def start_training(self, update_every: int | str) -> None:
-        self.numpy_acting = update_every != 1  # N steps or "episode": several steps between updates
+        # N steps or "episode": several steps between updates, acted through a numpy copy of the
+        # actor, unless that copy would not compute what the actor does (an overridden call)
+        self.numpy_acting = update_every != 1 and mirrors(self.noise.acting_actor(self.actor))
 
     def get_action(self, state: Any, add_noise: bool = True) -> np.ndarray:
         state = as_vector(state, self.state_dim, "state")

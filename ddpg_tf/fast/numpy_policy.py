@@ -16,10 +16,19 @@ import keras
 import numpy as np
 
 from ddpg_tf.checks import as_vector
+from ddpg_tf.networks import Actor
+
+
+def mirrors(actor: Any) -> bool:
+    """True if ``numpy_forward`` computes what ``actor`` does: a package ``Actor`` whose ``call`` is its own."""
+    return isinstance(actor, Actor) and type(actor).call is Actor.call
 
 
 def numpy_forward(actor: Any) -> Callable[[np.ndarray], np.ndarray]:
     """``actor``'s forward pass (a ``ddpg_tf.networks.Actor``) in plain numpy, frozen at its current weights."""
+    if not mirrors(actor):
+        raise TypeError(f"numpy_forward mirrors ddpg_tf.networks.Actor.call; {type(actor).__name__} is another "
+                        f"network or overrides call: run it through TensorFlow instead")  # fmt: skip
     steps = [_numpy_step(layer) for layer in actor.hidden]
     if actor.output_layer.activation is not keras.activations.tanh:
         raise TypeError(f"numpy_forward mirrors a tanh output layer, got {actor.output_layer.activation}")

@@ -371,10 +371,10 @@ def register_envs() -> None:
     """Register both environments with gymnasium; calling it again does nothing."""
     registry = gymnasium.envs.registration.registry
     if DATA_CENTRE_ID not in registry:
-        gymnasium.register(id=DATA_CENTRE_ID, entry_point="ddpg_tf.envs:DataCentreCoolingEnv",
+        gymnasium.register(id=DATA_CENTRE_ID, entry_point="ddpg_tf.envs.applications:DataCentreCoolingEnv",
                            max_episode_steps=DATA_CENTRE_STEPS)  # fmt: skip
     if VEHICLE_ID not in registry:
-        gymnasium.register(id=VEHICLE_ID, entry_point="ddpg_tf.envs:VehicleControlEnv",
+        gymnasium.register(id=VEHICLE_ID, entry_point="ddpg_tf.envs.applications:VehicleControlEnv",
                            max_episode_steps=VEHICLE_STEPS)  # fmt: skip
 
 

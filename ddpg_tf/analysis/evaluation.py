@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from ddpg_tf.training import EVAL_SEED_OFFSET, Callback
+from ddpg_tf.callbacks import EVAL_SEED_OFFSET, Callback
 
 TEST_SEED_OFFSET = 10_000  # test episodes start from environment seeds 10_000 + seed onwards
 
@@ -109,6 +109,7 @@ def train_and_test(
     checkpoint_dir: str | os.PathLike | None = None,
     checkpoint_every: int = 10,
     timeouts_as_terminal: bool = False,
+    agent_type: type | None = None,
 ) -> dict[str, Any]:
     """Train ``make_agent(env, fast, seed=seed, **hyperparameters)``, then test it.
 
@@ -131,6 +132,8 @@ def train_and_test(
         resume from it when called again (``train(..., resume=True)``); the curve, times and
         records of the earlier sittings are kept beside it in ``run_state.json``.
     :param timeouts_as_terminal: ``train``'s option: store time-limit cut-offs as terminal.
+    :param agent_type: your own agent class (``make_agent``'s), importable by name when the run
+        goes to a worker process.
     :return: ``final_return`` (mean test return), ``test_rewards``, ``train_rewards``,
         ``curve_steps`` (environment steps after each training episode), ``train_seconds``
         (the run without its evaluations and probes), ``evaluations`` and ``probes`` (their
@@ -139,15 +142,17 @@ def train_and_test(
     """
     import gymnasium as gym
 
-    from ddpg_tf.agents import make_agent
-    from ddpg_tf.bias import BiasProbe
-    from ddpg_tf.training import Evaluation, test_agent, train
+    from ddpg_tf.algorithms.factory import make_agent
+    from ddpg_tf.analysis.bias import BiasProbe
+    from ddpg_tf.callbacks import Evaluation
+    from ddpg_tf.episodes import test_agent
+    from ddpg_tf.training import train
 
     if episodes is None and max_total_steps is None:
         raise ValueError("give a budget: episodes, max_total_steps or both")
     env_kwargs = dict(env_kwargs or {})
     env = gym.make(env_id, **env_kwargs)
-    agent = make_agent(env, fast, seed=seed, **dict(hyperparameters or {}))
+    agent = make_agent(env, fast, agent_type, seed=seed, **dict(hyperparameters or {}))
     curve_steps: list[int] = []
 
     def remember_steps(episode: int, reward: float, info: dict[str, Any]) -> None:

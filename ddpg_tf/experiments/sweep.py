@@ -3,7 +3,7 @@
 This is the design of the tutorial's first exercise: change one learning rate, tau or
 the noise, keep the rest at the defaults, and run each value on several seeds, since
 one seed says little about DDPG. ``sweep`` runs the trials one after the other on this
-machine and needs nothing more; ``ddpg_tf.tune.tune_sweep`` runs the same trials on
+machine and needs nothing more; ``ddpg_tf.experiments.tune.tune_sweep`` runs the same trials on
 Ray Tune, locally or on a cluster. Both return the same records.
 """
 
@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 from matplotlib.figure import Figure
 
-from ddpg_tf.evaluation import train_and_test
+from ddpg_tf.analysis.evaluation import train_and_test
 from ddpg_tf.hyperparameters import Hyperparameters
 
 Record = dict[str, Any]
@@ -70,20 +70,22 @@ def evaluate_config(
     test_episodes: int = 5,
     update_every: int = 50,
     batch_size: int = 64,
+    agent_type: type | None = None,
 ) -> Record:
-    """One sweep trial: ``ddpg_tf.evaluation.train_and_test`` with these DDPGAgent arguments.
+    """One sweep trial: ``ddpg_tf.analysis.evaluation.train_and_test`` with these DDPGAgent arguments.
 
     The final return is the mean of ``test_episodes`` noise-free episodes on environment
     seeds the run never trained on (10_000 + seed onwards), so exploration noise does
-    not blur the comparison. Returns the record fields a sweep keeps, with ``threads``:
-    TensorFlow's intra-op thread count in this process, which on some CPUs changes the
-    digits (``ddpg_tf.threads``).
+    not blur the comparison. ``agent_type``: your own agent class (``make_agent``'s).
+    Returns the record fields a sweep keeps, with ``threads``: TensorFlow's intra-op
+    thread count in this process, which on some CPUs changes the digits
+    (``ddpg_tf.experiments.threads``).
     """
-    from ddpg_tf.threads import intra_op_threads
+    from ddpg_tf.experiments.threads import intra_op_threads
 
     outcome = train_and_test(env_id, seed, hyperparameters=hyperparameters, env_kwargs=env_kwargs,
                              episodes=episodes, test_episodes=test_episodes, update_every=update_every,
-                             batch_size=batch_size)  # fmt: skip
+                             batch_size=batch_size, agent_type=agent_type)  # fmt: skip
     return {**{key: outcome[key] for key in ("final_return", "train_rewards", "train_seconds")},
             "threads": intra_op_threads()}  # fmt: skip
 
@@ -101,7 +103,7 @@ def sweep(
     Returns one record per trial of ``sweep_trials`` (a default value shared by several
     hyperparameters is trained once and its result recorded under each). ``workers``: run
     the distinct settings side by side in that many worker processes, one core and one
-    TensorFlow thread each (``ddpg_tf.runner``); ``None``: one after the other in this process.
+    TensorFlow thread each (``ddpg_tf.experiments.runner``); ``None``: one after the other in this process.
     """
     trials = sweep_trials(values, seeds)
     distinct = list({setting_key(trial): trial for trial in reversed(trials)}.values())[::-1]  # first of each
@@ -120,7 +122,7 @@ def sweep(
             outcomes.append(evaluate_config(**job))
             report(i, outcomes[-1])
     else:
-        from ddpg_tf.runner import run_jobs
+        from ddpg_tf.experiments.runner import run_jobs
 
         outcomes = run_jobs(evaluate_config, jobs, workers=workers, on_result=report)
     done = {setting_key(trial): outcome for trial, outcome in zip(distinct, outcomes, strict=True)}

@@ -20,8 +20,8 @@ from typing import Any
 import numpy as np
 
 from ddpg_tf.agent import DDPGAgent
+from ddpg_tf.callbacks import Callback
 from ddpg_tf.fast.numpy_policy import numpy_forward
-from ddpg_tf.training import Callback
 
 
 def estimate_and_return(

@@ -14,19 +14,7 @@ from typing import Any
 import numpy as np
 
 from ddpg_tf.agent import DDPGAgent
-from ddpg_tf.training import Callback
-
-
-def mean_replayed_q(agent: DDPGAgent, batch_size: int, rng: np.random.Generator) -> float | None:
-    """``Q(s, actor(s))`` averaged over replayed states: what the critic thinks the policy earns.
-
-    ``rng`` is the caller's own generator, so that measuring never changes the agent's
-    replay sampling. ``None`` until the buffer holds ``batch_size`` transitions.
-    """
-    if agent.buffer.size() < batch_size:
-        return None
-    states = agent.buffer.uniform_sample(batch_size, rng=rng)[0]
-    return float(np.mean(agent.critic(states, agent.actor(states))))
+from ddpg_tf.callbacks import Callback, mean_replayed_q
 
 
 class LearningDiagnostics(Callback):

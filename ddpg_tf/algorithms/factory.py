@@ -21,9 +21,9 @@ def agent_class(hyperparameters: Mapping[str, Any], fast: bool = False) -> type[
 
     ``split_action_gradient`` exists only in the fast agents, so it implies ``fast``.
     """
+    from ddpg_tf.algorithms.prioritized_replay import PrioritizedDDPGAgent
+    from ddpg_tf.algorithms.td3 import TD3Agent
     from ddpg_tf.fast import FastDDPGAgent, FastPrioritizedDDPGAgent, FastTD3Agent
-    from ddpg_tf.prioritized_replay import PrioritizedDDPGAgent
-    from ddpg_tf.td3 import TD3Agent
 
     config = Hyperparameters.from_mapping(hyperparameters)
     fast = fast or config.split_action_gradient
@@ -36,21 +36,38 @@ def agent_class(hyperparameters: Mapping[str, Any], fast: bool = False) -> type[
     return FastDDPGAgent if fast else DDPGAgent
 
 
-def make_agent(env: Any, fast: bool = False, **hyperparameters: Any) -> DDPGAgent:
+def make_agent(env: Any, fast: bool = False, agent_type: type[DDPGAgent] | None = None,
+               **hyperparameters: Any) -> DDPGAgent:  # fmt: skip
     """An agent sized for ``env`` whose class implements ``hyperparameters`` (see ``agent_class``).
 
     TD3's options given here keep ``Hyperparameters``' defaults for the others (all off),
     so ``make_agent(env, twin_critics=True)`` has twin critics alone; ``TD3Agent(...)``
-    itself starts from the paper's settings.
+    itself starts from the paper's settings. ``agent_type``: your own class (a subclass of
+    ``DDPGAgent``) instead of the one the settings choose; ``fast`` is then not consulted,
+    and the class itself refuses options it does not implement.
     """
     state_dim, action_dim, low, high = check_env_spaces(env)
-    return make_agent_for(state_dim, action_dim, high, low, fast=fast, **hyperparameters)
+    return make_agent_for(state_dim, action_dim, high, low, fast=fast, agent_type=agent_type, **hyperparameters)
 
 
 def make_agent_for(state_dim: int, action_dim: int, action_high: Any, action_low: Any = None, fast: bool = False,
-                   **hyperparameters: Any) -> DDPGAgent:  # fmt: skip
+                   agent_type: type[DDPGAgent] | None = None, **hyperparameters: Any) -> DDPGAgent:  # fmt: skip
     """``make_agent`` with the sizes and bounds given instead of an environment."""
-    cls = agent_class(hyperparameters, fast)
+    if agent_type is not None and not (isinstance(agent_type, type) and issubclass(agent_type, DDPGAgent)):
+        raise TypeError(f"agent_type must be a subclass of DDPGAgent, got {agent_type!r}")
+    cls = agent_class(hyperparameters, fast) if agent_type is None else agent_type
     config = Hyperparameters.from_mapping(hyperparameters)
     options = {name: getattr(config, name) for name in cls.handles if name in Hyperparameters.names()}
     return cls(state_dim, action_dim, action_high, action_low, **{**hyperparameters, **options})
+
+
+def load_any_agent(path: Any, fast: bool = False) -> DDPGAgent:
+    """The agent saved in the folder ``path``, whatever its class (``fast``: as its ``ddpg_tf.fast`` twin).
+
+    ``DDPGAgent.load`` finds only the classes already imported; this imports them all first.
+    """
+    from ddpg_tf.algorithms.prioritized_replay import PrioritizedDDPGAgent  # noqa: F401 (imported: found)
+    from ddpg_tf.algorithms.td3 import TD3Agent  # noqa: F401
+    from ddpg_tf.fast import FastDDPGAgent
+
+    return (FastDDPGAgent if fast else DDPGAgent).load(path)

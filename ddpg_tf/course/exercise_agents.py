@@ -34,9 +34,9 @@ def check_agent(*sizes: Any, env: Any = None, twin_critics: bool = False, **hype
     """``DDPGAgent(state_dim, action_dim, action_high[, action_low], ...)``, or ``from_env(env, ...)`` with ``env``.
 
     ``twin_critics=True`` (or another TD3 option) makes a ``TD3Agent`` (two critics and their targets):
-    ``ddpg_tf.agents.make_agent`` picks the class from the options.
+    ``ddpg_tf.algorithms.factory.make_agent`` picks the class from the options.
     """
-    from ddpg_tf.agents import make_agent, make_agent_for
+    from ddpg_tf.algorithms.factory import make_agent, make_agent_for
 
     if twin_critics:
         hyperparameters["twin_critics"] = True
@@ -111,5 +111,5 @@ class UnevenBoundsEnv(gymnasium.Env):
 
 
 if UNEVEN_BOUNDS_ID not in gymnasium.envs.registration.registry:
-    gymnasium.register(id=UNEVEN_BOUNDS_ID, entry_point="ddpg_tf.exercise_agents:UnevenBoundsEnv",
+    gymnasium.register(id=UNEVEN_BOUNDS_ID, entry_point="ddpg_tf.course.exercise_agents:UnevenBoundsEnv",
                        max_episode_steps=UNEVEN_BOUNDS_STEPS)  # fmt: skip

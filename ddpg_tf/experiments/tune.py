@@ -1,4 +1,4 @@
-"""The sweep of ``ddpg_tf.sweep`` on Ray Tune, so the same trials can run on a cluster.
+"""The sweep of ``ddpg_tf.experiments.sweep`` on Ray Tune, so the same trials can run on a cluster.
 
 Ray is an optional extra (``pip install -r requirements-ray.txt``); nothing else in
 ``ddpg_tf`` imports it. Locally, ``tune_sweep`` starts Ray on this machine's cores and
@@ -7,7 +7,7 @@ node) or ``address="ray://head:10001"`` it joins a running cluster instead and R
 spreads the trials over its machines, each with ``ddpg_tf`` installed. The trials and
 the records are those of the local ``sweep``. Each trial runs TensorFlow on as many intra-op
 threads as this process does (``threads``), since on some CPUs that count changes a run's
-last digits (``ddpg_tf.threads``): so a seed gives the local sweep's result digit for digit
+last digits (``ddpg_tf.experiments.threads``): so a seed gives the local sweep's result digit for digit
 on this machine, and on machines with the same CPU model and library versions.
 """
 
@@ -18,14 +18,14 @@ import tempfile
 from collections.abc import Iterable, Mapping, Sequence
 from typing import Any
 
-from ddpg_tf.sweep import Record, evaluate_config, setting_key, sweep_trials
+from ddpg_tf.experiments.sweep import Record, evaluate_config, setting_key, sweep_trials
 
 
 def _run_trial(config: dict[str, Any]) -> None:
     """One Ray Tune trial: a sweep trial, reported to Tune as its final result."""
     from ray import tune
 
-    from ddpg_tf.threads import use_intra_op_threads
+    from ddpg_tf.experiments.threads import use_intra_op_threads
 
     use_intra_op_threads(int(config["threads"]))  # before TensorFlow runs: the count the local sweep ran with
     trial = config["trial"]
@@ -53,7 +53,7 @@ def tune_sweep(
     temporary folder), ``run_settings`` go to ``evaluate_config``.
 
     ``threads`` is the number of TensorFlow intra-op (and inter-op) threads each trial runs
-    on; ``None`` takes this process's count (``ddpg_tf.threads.intra_op_threads()``, one
+    on; ``None`` takes this process's count (``ddpg_tf.experiments.threads.intra_op_threads()``, one
     per core unless set), the one the local ``sweep`` runs with here, because on some CPUs
     another count gives other digits. Pass ``threads=cpus_per_trial`` to keep each trial's
     threads to its share of cores, when matching the local sweep's digits matters less.
@@ -65,7 +65,7 @@ def tune_sweep(
     except ImportError as error:
         raise ImportError("tune_sweep needs Ray: pip install -r requirements-ray.txt") from error
 
-    from ddpg_tf.threads import intra_op_threads
+    from ddpg_tf.experiments.threads import intra_op_threads
 
     threads = intra_op_threads() if threads is None else int(threads)
     if threads < 1:

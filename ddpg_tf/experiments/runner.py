@@ -8,12 +8,12 @@ compiled loop of larger batches gains about as much as a second worker would;
 
 Each worker runs TensorFlow on ``threads`` intra-op threads (one by default), and a serial
 run through this module (``workers=1``) runs in such a worker too: on CPUs
-where the thread count changes a run's digits (``ddpg_tf.threads``) a seed then gives the
+where the thread count changes a run's digits (``ddpg_tf.experiments.threads``) a seed then gives the
 same numbers whichever worker ran it, in whichever order.
 
 ``run_jobs(function, jobs)`` calls ``function(**job)`` for every job and returns the results
 in the jobs' order. ``function`` must be importable by name (a module-level function, such
-as ``ddpg_tf.evaluation.train_and_test``), because the workers are fresh processes:
+as ``ddpg_tf.analysis.evaluation.train_and_test``), because the workers are fresh processes:
 TensorFlow cannot be forked once it runs. ``backend="ray"`` sends the same calls to Ray
 (``pip install -r requirements-ray.txt``), on this machine or a cluster (``address``).
 """
@@ -28,7 +28,7 @@ from collections.abc import Callable, Mapping, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from typing import Any
 
-from ddpg_tf.threads import schedulable_cpus
+from ddpg_tf.experiments.threads import schedulable_cpus
 
 Job = Mapping[str, Any]
 ResultCallback = Callable[[int, Any], None]
@@ -51,13 +51,13 @@ def _start_worker(cores: Any, threads: int) -> None:
     if core is not None and hasattr(os, "sched_setaffinity"):
         os.sched_setaffinity(0, {core})
     os.environ["TF_NUM_INTRAOP_THREADS"] = os.environ["TF_NUM_INTEROP_THREADS"] = str(threads)
-    from ddpg_tf.threads import use_intra_op_threads
+    from ddpg_tf.experiments.threads import use_intra_op_threads
 
     use_intra_op_threads(threads)
 
 
 def _call(function: Callable[..., Any], job: Job) -> dict[str, Any]:
-    from ddpg_tf.threads import intra_op_threads
+    from ddpg_tf.experiments.threads import intra_op_threads
 
     if _interrupted.is_set():  # a queued job after Ctrl-C: it never starts
         os._exit(130)
@@ -131,7 +131,7 @@ def run_jobs(
 
 
 def _ray_call(function: Callable[..., Any], job: Job, threads: int) -> dict[str, Any]:
-    from ddpg_tf.threads import use_intra_op_threads
+    from ddpg_tf.experiments.threads import use_intra_op_threads
 
     use_intra_op_threads(threads)
     return _call(function, job)

@@ -18,10 +18,11 @@ from typing import Any
 import tensorflow as tf
 
 from ddpg_tf.agent import DDPGAgent, Losses, soft_update
+from ddpg_tf.hyperparameters import TD3_PAPER_SETTINGS
 from ddpg_tf.networks import Critic
 from ddpg_tf.replay_buffer import Batch
 
-PAPER_SETTINGS = {"twin_critics": True, "target_policy_noise": 0.2, "target_noise_clip": 0.5, "policy_delay": 2}
+PAPER_SETTINGS = TD3_PAPER_SETTINGS  # defined once, beside the other hyperparameters
 
 
 class TD3Agent(DDPGAgent):
@@ -46,11 +47,7 @@ class TD3Agent(DDPGAgent):
 
     def train_step(self, batch: Batch) -> Losses:
         """The critics' step every time; the actor's and the targets' every ``policy_delay`` steps."""
-        targets = self.bellman_targets(batch.rewards, batch.next_states, batch.dones)
-        with tf.GradientTape() as tape:
-            critic_loss = self.critic_loss(batch, targets)
-        critic_vars = self.critic_variables()
-        self.critic_optimizer.apply_gradients(zip(tape.gradient(critic_loss, critic_vars), critic_vars))
+        critic_loss = self.critic_step(batch)
         if self.config.policy_delay == 1:
             return Losses(critic_loss, self._actor_and_target_step(batch.states))
         actor_due = self.critic_steps.assign_add(1) % self.config.policy_delay == 0
@@ -58,10 +55,7 @@ class TD3Agent(DDPGAgent):
         return Losses(critic_loss, actor_loss, actor_steps=tf.cast(actor_due, tf.float32))
 
     def _actor_and_target_step(self, states: tf.Tensor) -> tf.Tensor:
-        with tf.GradientTape() as tape:
-            actor_loss = self.actor_loss(states)  # through critic 1, as in the paper
-        actor_vars = self.actor.trainable_variables
-        self.actor_optimizer.apply_gradients(zip(tape.gradient(actor_loss, actor_vars), actor_vars))
+        actor_loss = self.actor_step(states)  # through critic 1, as in the paper
         self.update_target_networks()
         return actor_loss
 
@@ -80,15 +74,12 @@ class TD3Agent(DDPGAgent):
         return tf.clip_by_value(actions + tf.clip_by_value(noise, -clip, clip) * half_range,
                                 self.action_low, self.action_high)  # fmt: skip
 
-    def bellman_targets(self, rewards: Any, next_states: Any, dones: Any) -> tf.Tensor:
-        """``r + gamma * (1 - terminated) * min_j Q'_j(s', a')`` with ``a'`` from ``target_actions``."""
-        rewards = tf.reshape(tf.cast(rewards, tf.float32), (-1, 1))
-        dones = tf.reshape(tf.cast(dones, tf.float32), (-1, 1))
-        next_actions = self.target_actions(next_states)
-        next_q = self.target_critic(next_states, next_actions)
+    def target_q(self, next_states: Any, actions: tf.Tensor) -> tf.Tensor:
+        """Clipped double-Q: the smaller of the two target critics' values (one critic: its value)."""
+        next_q = self.target_critic(next_states, actions)
         if self.target_critic_2 is not None:
-            next_q = tf.minimum(next_q, self.target_critic_2(next_states, next_actions))
-        return rewards + self._gamma * (1.0 - dones) * next_q
+            next_q = tf.minimum(next_q, self.target_critic_2(next_states, actions))
+        return next_q
 
     def critic_loss(self, batch: Batch, targets: tf.Tensor) -> tf.Tensor:
         """Both critics regress on the same (clipped double-Q) target."""

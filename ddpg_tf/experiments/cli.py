@@ -172,7 +172,7 @@ def _run_train(args: argparse.Namespace) -> None:
     import gymnasium as gym
 
     from ddpg_tf import make_agent, plot_rewards, test_agent, train
-    from ddpg_tf.training import episode_limit
+    from ddpg_tf.episodes import episode_limit
 
     env = gym.make(args.env, **args.env_kwargs)
     args.max_steps = episode_limit(env, args.max_steps)
@@ -225,22 +225,23 @@ def _write_gif(agent, args: argparse.Namespace, path: Path) -> None:  # noqa: AN
 def _run_test(args: argparse.Namespace) -> None:
     import gymnasium as gym
 
-    from ddpg_tf import DDPGAgent, test_agent
-    from ddpg_tf.training import episode_limit
+    from ddpg_tf import test_agent
+    from ddpg_tf.algorithms.factory import load_any_agent
+    from ddpg_tf.episodes import episode_limit
 
-    agent = DDPGAgent.load(args.agent)
+    agent = load_any_agent(args.agent)
     env = gym.make(args.env, **args.env_kwargs)
     test_agent(agent, env, args.episodes, episode_limit(env, args.max_steps), seed=args.seed)
 
 
 def _run_sweep(args: argparse.Namespace) -> None:
-    from ddpg_tf.sweep import plot_sweep, summarise, sweep
+    from ddpg_tf.experiments.sweep import plot_sweep, summarise, sweep
 
     values = dict(args.params)
     settings = {"env_id": args.env, "env_kwargs": args.env_kwargs, "episodes": args.episodes,
                 "test_episodes": args.test_episodes, "update_every": args.update_every}  # fmt: skip
     if args.engine == "ray":
-        from ddpg_tf.tune import tune_sweep
+        from ddpg_tf.experiments.tune import tune_sweep
 
         records = tune_sweep(values, args.seeds, address=args.address, cpus_per_trial=args.cpus_per_trial, **settings)
     else:

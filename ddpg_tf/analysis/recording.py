@@ -10,7 +10,7 @@ import imageio.v2 as imageio
 import numpy as np
 
 from ddpg_tf.agent import DDPGAgent
-from ddpg_tf.training import episode_limit
+from ddpg_tf.episodes import episode_limit
 
 
 def render_off_screen_when_headless() -> None:

@@ -10,7 +10,7 @@ What a check needs beyond that lives here too: ``agents_made`` and ``runs_record
 watch what the learner's code built and ran (the agent's settings, every episode's
 reset seed and actions), and ``name_the_mistake`` compares an answer with the
 answers the likely mistakes would give, so that a hint can say which one was made.
-The agents the checks themselves need are made in ``ddpg_tf.exercise_agents``.
+The agents the checks themselves need are made in ``ddpg_tf.course.exercise_agents``.
 """
 
 from __future__ import annotations

@@ -93,11 +93,12 @@ class Preset:
             raise ValueError(f"preset {self.name!r} is for any task: make the environment yourself")
         return gym.make(self.env_id, **self.env_kwargs)
 
-    def make_agent(self, env: Any, seed: int | None = None, fast: bool = True, **changes: Any) -> Any:
+    def make_agent(self, env: Any, seed: int | None = None, fast: bool = True, agent_type: type | None = None,
+                   **changes: Any) -> Any:  # fmt: skip
         """An agent for ``env`` with these settings (``changes`` override them)."""
-        from ddpg_tf.agents import make_agent
+        from ddpg_tf.algorithms.factory import make_agent
 
-        return make_agent(env, fast, **{**self.hyperparameters_for(env), "seed": seed, **changes})
+        return make_agent(env, fast, agent_type, **{**self.hyperparameters_for(env), "seed": seed, **changes})
 
 
 TD3_CHANGES = {"twin_critics": True, "target_policy_noise": 0.2, "target_noise_clip": 0.5, "policy_delay": 2}
@@ -176,18 +177,20 @@ def run_preset(
     checkpoint_dir: str | None = None,
     fast: bool = True,
     timeouts_as_terminal: bool = False,
+    agent_type: type | None = None,
     **changes: Any,
 ) -> dict[str, Any]:
-    """Train and test one seed with a preset (``ddpg_tf.evaluation.train_and_test``); picklable for ``run_jobs``.
+    """Train and test one seed with a preset (``ddpg_tf.analysis.evaluation.train_and_test``); picklable.
 
     :param total_steps: the step budget (default: the preset's).
     :param checkpoint_dir: checkpoint there, and resume from there when called again.
     :param timeouts_as_terminal: store time-limit cut-offs as terminal, as the zoo's SB3 1.0
         runs did (``train``'s option; recorded in the result's ``train_settings``).
+    :param agent_type: your own agent class (``make_agent``'s), importable by name for ``run_jobs``.
     :param changes: hyperparameters that override the preset's (for tests and studies).
     :return: ``train_and_test``'s record, with the preset's name, the seed and the settings used.
     """
-    from ddpg_tf.evaluation import train_and_test
+    from ddpg_tf.analysis.evaluation import train_and_test
 
     chosen = preset(name)
     env = chosen.make_env()
@@ -202,6 +205,6 @@ def run_preset(
         settings["timeouts_as_terminal"] = True
     outcome = train_and_test(chosen.env_id, seed, hyperparameters=hyperparameters, env_kwargs=chosen.env_kwargs,
                              test_episodes=test_episodes, eval_every=eval_every, eval_episodes=eval_episodes,
-                             checkpoint_dir=checkpoint_dir, fast=fast, **settings)  # fmt: skip
+                             checkpoint_dir=checkpoint_dir, fast=fast, agent_type=agent_type, **settings)  # fmt: skip
     used = {**hyperparameters, "hidden_units": list(hyperparameters.get("hidden_units", (400, 300)))}
     return {"preset": name, "seed": seed, "hyperparameters": used, "train_settings": settings, **outcome}
