@@ -47,6 +47,10 @@ def counting(base: type) -> type:
             self.runs["train_steps"].assign_add(1)
             return super().train_steps(batches)
 
+        def weighted_train_steps(self, batches):  # prioritized replay's loop: it gathers TD errors too
+            self.runs["train_steps"].assign_add(1)
+            return super().weighted_train_steps(batches)
+
         def critic_step(self, batch):
             self.runs["critic_step"].assign_add(1)
             return super().critic_step(batch)
@@ -79,6 +83,10 @@ def counting(base: type) -> type:
             self.runs["update_target_networks"].assign_add(1)
             super().update_target_networks()
 
+    if issubclass(base, PrioritizedReplay):
+        del Counting.train_steps  # refused there (the test below): its loop is weighted_train_steps
+    else:
+        del Counting.weighted_train_steps
     return Counting
 
 
@@ -102,10 +110,8 @@ def test_every_hook_runs_in_train(base, update_every):
     calls, learned, gradient_steps = expected_counts(update_every)
     assert agent.python_calls == {"get_action": EPISODES * STEPS, "update": calls}
     runs = {name: int(count.numpy()) for name, count in agent.runs.items()}
-    assert runs.pop("train_steps") == (0 if issubclass(base, PrioritizedReplay) else learned)  # see below
+    assert runs.pop("train_steps") == learned
     assert runs == dict.fromkeys(COMPILED_HOOKS, gradient_steps)
-    # Prioritized replay runs its own weighted loop (it needs each step's TD errors), so an
-    # override of train_steps does not reach it; every hook of the step itself does.
 
 
 @pytest.mark.parametrize("base", [TD3Agent, FastTD3Agent])
@@ -157,3 +163,14 @@ def test_an_override_changes_the_result(update_every):
         np.testing.assert_array_equal(before, after)
     assert not all(np.array_equal(a, b) for a, b in zip(start, plain.target_critic.get_weights()))
     assert runs[2] != runs[0] and runs[1] != runs[0]
+
+
+@pytest.mark.parametrize("base", [PrioritizedDDPGAgent, FastPrioritizedDDPGAgent])
+def test_prioritized_replay_refuses_an_override_of_the_loop_it_does_not_call(base):
+    class OwnLoop(base):
+        def train_steps(self, batches):
+            return super().train_steps(batches)
+
+    agent = OwnLoop(3, 1, 2.0, hidden_units=(8,), seed=0)
+    with pytest.raises(TypeError, match="Override weighted_train_steps instead"):
+        agent.update(16)

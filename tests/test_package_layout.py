@@ -97,7 +97,8 @@ def test_the_graph_sees_function_level_imports():
 
 
 def loaded_after(statement: str) -> list[str]:
-    code = f"import sys, json\n{statement}\nprint(json.dumps(sorted(m for m in sys.modules if m.startswith('ddpg_tf'))))"
+    listing = "print(json.dumps(sorted(m for m in sys.modules if m.startswith('ddpg_tf'))))"
+    code = f"import sys, json\n{statement}\n{listing}"
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     return json.loads(done.stdout.strip().splitlines()[-1])
 

@@ -193,6 +193,10 @@ class PrioritizedReplay:
                                        config.per_alpha, config.per_beta, config.per_beta_steps)  # fmt: skip
 
     def update(self, batch_size: int = 64, steps: int = 1) -> tuple[float, float] | None:
+        if type(self).train_steps is not DDPGAgent.train_steps:
+            raise TypeError(f"{type(self).__name__} overrides train_steps, which prioritized replay does not call: "
+                            f"its loop also gathers each step's TD errors. Override weighted_train_steps instead "
+                            f"(or train_step, which both loops call)")  # fmt: skip
         if not self.ready_to_learn(batch_size):
             return None
         batches, weights, indices = self.buffer.sample_prioritized(steps, batch_size)
