@@ -256,6 +256,16 @@ def resumed_from(run: dict[str, Any]) -> bool | None:
     return None
 
 
+CONTENDED = 0.9  # a run that had less of its core than this shared it with other work
+
+
+def minutes_label(run: dict[str, Any]) -> str:
+    """Training minutes and thread count, and the share of its core where other work took some of it."""
+    label = f"{run['train_seconds'] / 60:.1f} ({run['machine']['threads']})"
+    share = run["machine"].get("cpu_share")  # recorded from 23 December 2026 on
+    return label if share is None or share >= CONTENDED else f"{label}, contended ({share:.0%} of its core)"
+
+
 def table(published: Path = PUBLISHED, sb3: Path = RESULTS) -> str:
     """The Markdown table of ``--table``: one row per task and side, with rliable's statistics against ours."""
     from ddpg_tf.analysis.comparison import iqm, probability_of_improvement, verdict
@@ -278,7 +288,7 @@ def table(published: Path = PUBLISHED, sb3: Path = RESULTS) -> str:
                 found_interval = probability_of_improvement(means, reference)
                 improvement = f"{found_interval.estimate:.2f} [{found_interval.low:.2f}, {found_interval.high:.2f}]"
                 said = verdict(side, "ddpg_tf", found_interval, (len(means), len(reference)))
-            minutes = ", ".join(f"{run['train_seconds'] / 60:.1f} ({run['machine']['threads']})" for run in found)
+            minutes = ", ".join(minutes_label(run) for run in found)
             resumed = ", ".join(f"seed {run['seed']}" + ("" if resumed_from(run) else " not recorded")
                                 for run in found if resumed_from(run) is not False) or "none"
             lines.append(f"| {task} | {side} | {len(means)} | {each} | {interval} | {improvement} | {said} | "

@@ -63,7 +63,8 @@ def test_the_table_sets_each_side_against_ours_with_rliables_statistics(tmp_path
         ours(seed, 200.0 + seed, terminal=True)  # every run above every one of ours: five a side rank them
     for seed in range(2):
         run = {"run": sb3_zoo.run_name("LunarLanderContinuous", True, v1=True), "seed": seed,
-               "test_rewards": [300.0], "train_seconds": 3000.0, "machine": {"threads": 1}, "resumed_from_steps": []}
+               "test_rewards": [300.0], "train_seconds": 3000.0, "resumed_from_steps": [],
+               "machine": {"threads": 1, **({"cpu_share": 0.55} if seed == 1 else {"cpu_share": 0.98})}}
         (sb3 / f"{run['run']}-seed{seed}.json").write_text(json.dumps(run))
     rows = {line.split(" | ")[1]: line for line in sb3_zoo.table(published, sb3).splitlines()[2:]}
     assert list(rows) == ["ddpg_tf, cut-offs bootstrapped", "ddpg_tf, cut-offs terminal",
@@ -72,4 +73,4 @@ def test_the_table_sets_each_side_against_ours_with_rliables_statistics(tmp_path
     assert "| seed 1 |" in rows["ddpg_tf, cut-offs bootstrapped"]  # the resumed run is named
     assert "1.00 [1.00, 1.00] | ddpg_tf, cut-offs terminal beats ddpg_tf" in rows["ddpg_tf, cut-offs terminal"]
     assert "too few runs to rank (2 and 5" in rows["SB3 1.0 on gym 0.18 (terminal)"]
-    assert "50.0 (1), 50.0 (1)" in rows["SB3 1.0 on gym 0.18 (terminal)"]
+    assert "50.0 (1), 50.0 (1), contended (55% of its core)" in rows["SB3 1.0 on gym 0.18 (terminal)"]
