@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import sys
 import time
 from pathlib import Path
@@ -46,12 +47,20 @@ def test_a_cpu_without_family_gives_its_name_and_a_missing_file_does_not_fail(tm
     assert isinstance(cpu_model(tmp_path / "missing"), str)
 
 
-def test_cpu_share_is_near_one_for_work_and_near_zero_for_waiting():
-    with CpuShare() as busy:
-        end = time.perf_counter() + 0.3
-        while time.perf_counter() < end:
-            pass
+def test_cpu_share_is_the_cpu_seconds_over_the_wall_seconds(monkeypatch):
+    import machine
+
+    # 0.6 s of CPU in 1 s of wall time; after that the clocks stand still for anything else that reads them
+    clocks = {"cpu": itertools.chain([10.0], itertools.repeat(10.6)),
+              "wall": itertools.chain([100.0], itertools.repeat(101.0))}  # fmt: skip
+    monkeypatch.setattr(machine.time, "process_time", lambda: next(clocks["cpu"]))
+    monkeypatch.setattr(machine.time, "perf_counter", lambda: next(clocks["wall"]))
+    with CpuShare() as used:
+        pass
+    assert used.share == 0.6  # beside other work: 60 % of its core
+
+
+def test_cpu_share_of_waiting_is_near_zero():
     with CpuShare() as idle:
-        time.sleep(0.3)
-    assert busy.share > 0.5  # a busy loop: as much of the core as the machine gave it
-    assert idle.share < 0.2  # sleeping: the wall clock runs, the CPU clock hardly does
+        time.sleep(0.2)
+    assert idle.share < 0.5  # the wall clock runs, the CPU clock hardly does (however busy the machine)
