@@ -261,9 +261,11 @@ CONTENDED = 0.9  # a run that had less of its core than this shared it with othe
 
 def minutes_label(run: dict[str, Any]) -> str:
     """Training minutes and thread count, and the share of its core where other work took some of it."""
-    label = f"{run['train_seconds'] / 60:.1f} ({run['machine']['threads']})"
+    minutes, threads = f"{run['train_seconds'] / 60:.1f}", run["machine"]["threads"]
     share = run["machine"].get("cpu_share")  # recorded from 23 December 2026 on
-    return label if share is None or share >= CONTENDED else f"{label}, contended ({share:.0%} of its core)"
+    if share is None or share >= CONTENDED:
+        return f"{minutes} ({threads})"
+    return f"{minutes} ({threads}; contended: {share * 100:.0f} % of its core)"
 
 
 def table(published: Path = PUBLISHED, sb3: Path = RESULTS) -> str:

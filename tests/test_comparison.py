@@ -51,3 +51,16 @@ def test_bad_scores_are_refused():
         as_scores([1.0])
     with pytest.raises(ValueError, match="same tasks"):
         probability_of_improvement(np.zeros((3, 2)), np.zeros((3, 1)), reps=REPS)
+
+
+def test_the_same_scores_give_the_same_interval_whatever_numpys_global_state():
+    scores = [147.3, 186.4, 104.5, 45.0, 229.4, 12.9, 301.7, 88.8, 160.2, 250.5]  # many distinct resamples
+    first = iqm(scores)
+    np.random.seed(12345)  # the caller's own use of numpy's global generator must not move it
+    again = iqm(scores)
+    assert (first.low, first.high) == (again.low, again.high)
+    state = np.random.get_state()
+    probability_of_improvement(scores, [s - 20 for s in scores])
+    after = np.random.get_state()
+    assert state[0] == after[0] and np.array_equal(state[1], after[1])  # and it is handed back untouched
+    assert iqm(scores, seed=1) != iqm(scores)  # the seed argument still chooses the resamples

@@ -73,4 +73,4 @@ def test_the_table_sets_each_side_against_ours_with_rliables_statistics(tmp_path
     assert "| seed 1 |" in rows["ddpg_tf, cut-offs bootstrapped"]  # the resumed run is named
     assert "1.00 [1.00, 1.00] | ddpg_tf, cut-offs terminal beats ddpg_tf" in rows["ddpg_tf, cut-offs terminal"]
     assert "too few runs to rank (2 and 5" in rows["SB3 1.0 on gym 0.18 (terminal)"]
-    assert "50.0 (1), 50.0 (1), contended (55% of its core)" in rows["SB3 1.0 on gym 0.18 (terminal)"]
+    assert "50.0 (1), 50.0 (1; contended: 55 % of its core)" in rows["SB3 1.0 on gym 0.18 (terminal)"]

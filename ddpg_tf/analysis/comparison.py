@@ -57,10 +57,19 @@ def as_scores(scores: Sequence[float] | Sequence[Sequence[float]] | np.ndarray) 
 def _estimate(data: Any, function: Callable[..., Any], reps: int, seed: int) -> Interval:
     from rliable import library
 
-    with warnings.catch_warnings():  # arch, under rliable, warns that a RandomState will one day be refused
-        warnings.filterwarnings("ignore", category=FutureWarning, module="arch")
-        points, intervals = library.get_interval_estimates({"x": data}, function, reps=reps,
-                                                           random_state=np.random.RandomState(seed))  # fmt: skip
+    # rliable 1.2 draws its resamples with numpy's global generator (np.random.choice in its
+    # bootstraps' update_indices) and never uses the random_state it passes to arch: seeded
+    # alone, the interval moved from call to call. Seed the global generator for the call,
+    # and give the caller's state back afterwards.
+    outside = np.random.get_state()
+    np.random.seed(seed)
+    try:
+        with warnings.catch_warnings():  # arch, under rliable, warns that a RandomState will one day be refused
+            warnings.filterwarnings("ignore", category=FutureWarning, module="arch")
+            points, intervals = library.get_interval_estimates({"x": data}, function, reps=reps,
+                                                               random_state=np.random.RandomState(seed))  # fmt: skip
+    finally:
+        np.random.set_state(outside)
     point, bounds = points["x"], intervals["x"]
     return Interval(float(np.ravel(point)[0]), float(np.ravel(bounds[0])[0]), float(np.ravel(bounds[1])[0]))
 
