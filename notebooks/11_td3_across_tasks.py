@@ -480,12 +480,13 @@ for task in tasks:
 # start states, as in the zoo's figure, not over seeds.
 
 # %% [markdown]
-# On LunarLander every run learns to land. TD3's three seeds test at 199.2 ± 30.4 (mean ±
+# On LunarLander every run learns to land. TD3's four seeds test at 212.5 ± 36.4 (mean ±
 # sample std of the seeds' means), level with the zoo's TD3. DDPG's five spread far wider,
 # 142.5 ± 71.5, from 45.0 to 229.4, the best of them level with the zoo's DDPG. DDPG's
 # medians lie far above its means: the typical episode lands, and crashes and hovering pull
-# the mean down. The statistics above do not rank the two: P(TD3 > DDPG) is 0.7 with an
-# interval from 0.3 to 1.0, and TD3 has three seeds, too few for the interval to mean much.
+# the mean down. The statistics above do not rank the two: P(TD3 > DDPG) is 0.8 with an
+# interval from 0.4 to 1.0, and TD3 has four seeds, one short of the five a side that a
+# ranking here needs.
 # Every run's evaluations also swing widely late in training, so a test at another point
 # could reorder single seeds.
 
@@ -660,20 +661,24 @@ figure.tight_layout()
 plt.show()
 
 # %% [markdown]
-# **What the table can say so far.** Each side has fewer than five runs but ours, so the
-# bootstrap names no winner anywhere in it. On LunarLander our one run with cut-offs stored
-# as terminal tests at 112.5, inside the range of our default runs: no sign yet that the
-# zoo's handling of cut-offs lifted its run, and one run cannot rank. On BipedalWalker our
-# one such run tests at −116.9 and trained like our other runs, not like the zoo's: no sign
-# there either, from one run. The finding that stands is the first one: on LunarLander the
-# zoo's figure is one run's good final policy, from a run that trained like ours.
+# **What the table can say so far.** On LunarLander our DDPG storing cut-offs as terminal
+# has three runs, 112.5, 197.2 and 48.7. Their IQM, 119.5, sits below our default runs'
+# 146.1, and the probability that one of them tests above one of ours is 0.47 with an
+# interval from 0.00 to 0.87. Three runs rank nothing, but they show no lift toward the
+# zoo's 230.2. Stable-Baselines3's own DDPG, storing cut-offs as terminal as the zoo's SB3
+# 1.0 did, has one run so far, 156.7, in the same range. So the answer on LunarLander, from
+# these runs: the zoo's handling of cut-offs does not explain its figure; one run's good
+# final policy does, as its own agent showed above. On BipedalWalker our one such run tests
+# at −116.9 and trained like our other runs, not like the zoo's: none of the differences
+# tested explains that gap yet. The minutes are no speed comparison: the runs marked
+# contended shared their core with other work.
 
 # %% [markdown]
 # ## 8. What this chapter concludes
 #
 # - **Pendulum.** TD3's changes neither help nor hurt: every seed of both algorithms tests
 #   within a few points of the others, above the zoo's figures.
-# - **LunarLander.** TD3's three seeds test higher than most of DDPG's five, but DDPG's
+# - **LunarLander.** TD3's four seeds test higher than most of DDPG's five, but DDPG's
 #   spread from 45.0 to 229.4 and the interval of $P(\text{TD3} > \text{DDPG})$ reaches
 #   below 0.5: these runs do not rank the two.
 # - **BipedalWalker.** TD3 walks on all three seeds and DDPG on none. With three seeds a side
@@ -685,8 +690,9 @@ plt.show()
 #   changes one at a time.
 # - **The zoo's DDPG.** On LunarLander its figure is one good draw: the zoo's own agent
 #   scores its figure on our test, and its training looked like ours. On BipedalWalker the
-#   zoo's run trained better than ours until the end. Of the differences tested, storing
-#   cut-offs as terminal did not explain it on the one run made; the others are still open.
+#   zoo's run trained better than ours until the end. Storing cut-offs as terminal, the
+#   zoo's way, explained neither: three runs on LunarLander and one on BipedalWalker tested
+#   like ours. The other differences are still open.
 #
 # The lesson reaches past DDPG and TD3: a final test is one point on a curve that swings, so
 # algorithms are compared on several seeds, with intervals that say how far the seeds
