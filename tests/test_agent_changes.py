@@ -133,3 +133,22 @@ def test_a_saved_td3_agent_loads_where_td3_is_imported_and_says_how_where_it_is_
     assert "import TD3Agent first" in done.stdout and "load_any_agent" in done.stdout
     restored = load_any_agent(tmp_path / "td3")
     assert all(np.array_equal(a, b) for a, b in zip(weights_of(restored), weights_of(agent)))
+
+
+def test_the_sweep_and_the_presets_hand_agent_type_on(monkeypatch):
+    import ddpg_tf.analysis.evaluation as evaluation
+    import ddpg_tf.experiments.sweep as sweep_module
+    from ddpg_tf.experiments.presets import run_preset
+
+    seen = []
+
+    def fake_train_and_test(*args, agent_type=None, **kwargs):
+        seen.append(agent_type)
+        return {"final_return": 0.0, "train_rewards": [0.0], "train_seconds": 0.0, "test_rewards": [0.0]}
+
+    monkeypatch.setattr(sweep_module, "train_and_test", fake_train_and_test)
+    monkeypatch.setattr(evaluation, "train_and_test", fake_train_and_test)
+    records = sweep_module.sweep({"tau": [0.01, 0.02]}, seeds=[0], verbose=False, agent_type=MarkedAgent)
+    assert len(records) == 2 and seen == [MarkedAgent, MarkedAgent]  # each trial of the sweep
+    run_preset("zoo-ddpg-Pendulum", 0, agent_type=MarkedAgent)
+    assert seen[-1] is MarkedAgent and len(seen) == 3  # and the preset's run
