@@ -471,7 +471,8 @@ for task in tasks:
     ddpg = seed_means(r for r in published if r["preset"] == f"zoo-ddpg-{task}")
     td3 = seed_means(r for r in published if r["preset"] == f"zoo-td3-{task}")
     improvement = probability_of_improvement(td3, ddpg)
-    print(f"{task:22s} | {str(iqm(ddpg)):24s} | {str(iqm(td3)):24s} | {str(improvement):22s} | "
+    said = f"{improvement.estimate:.2f} [{improvement.low:.2f}, {improvement.high:.2f}]"  # 0.52 is not 0.5
+    print(f"{task:22s} | {str(iqm(ddpg)):24s} | {str(iqm(td3)):24s} | {said:22s} | "
           f"{verdict('TD3', 'DDPG', improvement, (len(td3), len(ddpg)))}")
 
 # %% [markdown]
@@ -480,13 +481,15 @@ for task in tasks:
 # start states, as in the zoo's figure, not over seeds.
 
 # %% [markdown]
-# On LunarLander every run learns to land. TD3's four seeds test at 212.5 ± 36.4 (mean ±
+# On LunarLander every run learns to land. TD3's five seeds test at 218.3 ± 34.0 (mean ±
 # sample std of the seeds' means), level with the zoo's TD3. DDPG's five spread far wider,
-# 142.5 ± 71.5, from 45.0 to 229.4, the best of them level with the zoo's DDPG. DDPG's
-# medians lie far above its means: the typical episode lands, and crashes and hovering pull
-# the mean down. The statistics above do not rank the two: P(TD3 > DDPG) is 0.8 with an
-# interval from 0.4 to 1.0, and TD3 has four seeds, one short of the five a side that a
-# ranking here needs.
+# from 45.0 to 229.4, the best of them level with the zoo's DDPG. DDPG's medians lie far
+# above its means: the typical episode lands, and crashes and hovering pull the mean down.
+# With five seeds a side, P(TD3 > DDPG) is 0.84 with an interval from 0.52 to 1.00: by the
+# course's rule TD3 beats DDPG here, and only just, since the interval's low end barely
+# clears one half. What it cannot say: five seeds are five draws of a final test, and a few
+# more could move the low end under one half; nor does it say why TD3 wins (section 6 and
+# notebook 10 look at that).
 # Every run's evaluations also swing widely late in training, so a test at another point
 # could reorder single seeds.
 
@@ -678,9 +681,9 @@ plt.show()
 #
 # - **Pendulum.** TD3's changes neither help nor hurt: every seed of both algorithms tests
 #   within a few points of the others, above the zoo's figures.
-# - **LunarLander.** TD3's four seeds test higher than most of DDPG's five, but DDPG's
-#   spread from 45.0 to 229.4 and the interval of $P(\text{TD3} > \text{DDPG})$ reaches
-#   below 0.5: these runs do not rank the two.
+# - **LunarLander.** With five seeds a side TD3 beats DDPG, by a thin margin (the
+#   interval of $P(\text{TD3} > \text{DDPG})$ starts at 0.52): DDPG's wide spread keeps it
+#   thin.
 # - **BipedalWalker.** TD3 walks on all three seeds and DDPG on none. With three seeds a side
 #   the bootstrap interval is $[1.0, 1.0]$: these six runs never overlap, which is not yet a
 #   rate a fourth seed would follow.
