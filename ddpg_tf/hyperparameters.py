@@ -171,11 +171,17 @@ OPTION_HOMES = {
 }  # fmt: skip
 
 
+def options_in_use(config: Hyperparameters) -> list[str]:
+    """The options of ``OPTION_HOMES`` that ``config`` sets away from their defaults: what its class must handle."""
+    defaults = Hyperparameters.defaults()
+    return [name for name in OPTION_HOMES if getattr(config, name) != defaults[name]]
+
+
 def check_options_belong(config: Hyperparameters, class_name: str, handles: frozenset[str]) -> None:
     """Refuse a setting the agent class would silently ignore (``handles``: the options it implements)."""
-    defaults = Hyperparameters.defaults()
-    for name, home in OPTION_HOMES.items():
-        if name not in handles and getattr(config, name) != defaults[name]:
+    for name in options_in_use(config):
+        home = OPTION_HOMES[name]
+        if name not in handles:
             raise ValueError(f"{name}={getattr(config, name)!r} is not an option of {class_name}: use {home}, or "
                              f"ddpg_tf.make_agent(..., {name}=...), which picks the class from the settings")
 

@@ -116,10 +116,9 @@ def implementing_class(cls: type[DDPGAgent], hyperparameters: dict[str, Any], sa
     with the fewest options. The core imports no variant: a class is found only once its
     module has been imported (``ddpg_tf.algorithms.factory.load_any_agent`` imports them all).
     """
-    from ddpg_tf.hyperparameters import OPTION_HOMES, Hyperparameters
+    from ddpg_tf.hyperparameters import Hyperparameters, options_in_use
 
-    config, defaults = Hyperparameters.from_mapping(hyperparameters), Hyperparameters.defaults()
-    needs = {name for name in OPTION_HOMES if getattr(config, name) != defaults[name]}
+    needs = set(options_in_use(Hyperparameters.from_mapping(hyperparameters)))
     root = next(c for c in reversed(cls.__mro__) if issubclass(c, Persistence) and c is not Persistence)
     family, queue = [cls], [root]
     while queue:  # every imported agent class, breadth first: the simpler ones come first
