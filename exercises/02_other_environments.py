@@ -134,7 +134,7 @@ else:
 # %% [markdown]
 # ## Task 2: exploration for the mountain car
 #
-# With the tutorial's noise (Gaussian, standard deviation 0.2, drawn afresh each step) the
+# With the tutorial's noise (Gaussian, standard deviation [0.2](../ddpg_tf/hyperparameters.py), drawn afresh each step) the
 # car jiggles at the bottom of the valley: pushes that change direction every step cancel
 # out. To climb, the car must rock: push one way for tens of steps, then the other.
 # Return the `DDPGAgent` keyword arguments that make an untrained agent's exploration
@@ -312,7 +312,7 @@ ok_task3 = check("Task 3: train_for_steps", check_train_for_steps)
 #
 # For each environment, two runs on seed 0 with the same budget:
 #
-# * **defaults**: the tutorial's agent unchanged (Gaussian noise 0.2, no warm-up);
+# * **defaults**: the tutorial's agent unchanged (Gaussian noise of standard deviation [0.2](../ddpg_tf/hyperparameters.py), no warm-up);
 # * **changed**: MountainCar gets the exploration from task 2; LunarLander and
 #   BipedalWalker get smaller noise (0.1: these bodies tip over when shaken) and 10,000
 #   steps of uniformly random actions first, so the critic starts from varied data instead

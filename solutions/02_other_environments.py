@@ -144,7 +144,7 @@ else:
 # %% [markdown]
 # ## Task 2: exploration for the mountain car
 #
-# With the tutorial's noise (Gaussian, standard deviation 0.2, drawn afresh each step) the
+# With the tutorial's noise (Gaussian, standard deviation [0.2](../ddpg_tf/hyperparameters.py), drawn afresh each step) the
 # car jiggles at the bottom of the valley: pushes that change direction every step cancel
 # out. To climb, the car must rock: push one way for tens of steps, then the other.
 # Return the `DDPGAgent` keyword arguments that make an untrained agent's exploration
@@ -336,7 +336,7 @@ ok_task3 = check("Task 3: train_for_steps", check_train_for_steps)
 #
 # For each environment, two runs on seed 0 with the same budget:
 #
-# * **defaults**: the tutorial's agent unchanged (Gaussian noise 0.2, no warm-up);
+# * **defaults**: the tutorial's agent unchanged (Gaussian noise of standard deviation [0.2](../ddpg_tf/hyperparameters.py), no warm-up);
 # * **changed**: MountainCar gets the exploration from task 2; LunarLander and
 #   BipedalWalker get smaller noise (0.1: these bodies tip over when shaken) and 10,000
 #   steps of uniformly random actions first, so the critic starts from varied data instead
@@ -397,34 +397,45 @@ if results:
 # %% [markdown] tags=["solution"]
 # ## What the runs show
 #
-# Seed 0, one run per arm, the numbers printed above (the six runs took 813 s
-# in this run, with other work on the machine beside it).
-# One seed each: read them as what happened on this seed.
+# One run per arm, all on seed 0: read the printed lines above as what happened on this seed,
+# not as what the settings do. Each run took between 190 and 280 s here, on one core, with
+# another training on the machine's other core.
 #
-# * **MountainCar: exploration decides it, then budget.** With the tutorial's noise the
-#   agent learned to stand still (test -0.2): pushing costs a little, and jiggling noise
-#   never showed it the +100 at the top, so doing nothing is the best it knows. With
-#   Ornstein-Uhlenbeck noise of 0.5 the training average climbed from about 37k steps and
-#   reached 90 by 45k; its noise-free test scores 92.5 (the zoo's DDPG: [93.5](https://github.com/DLR-RM/rl-baselines3-zoo/blob/master/benchmark.md) after 300k).
-#   An earlier full run of this notebook, with 30k steps instead of 50k, scored -0.0 for
-#   **both** arms: this seed had not yet learned at 30k. In the benchmark (50k steps, three
-#   seeds) the same settings gave [92.0, 63.4 and -99.9](../benchmarks/README.md#across-environments-five-tasks-three-seeds-each):
-#   one seed in three fails.
-# * **LunarLander: not landed in 60k steps.** The changed settings' training returns went
-#   higher (last 10 episodes: 124.6 against -11.0, after a peak near 240 at 57k steps), but
-#   the noise-free test is 3.6 against -24.5: neither policy lands reliably yet. With 150k
-#   steps (the benchmark) the same settings scored 233, -18 and 133 on three seeds.
-# * **BipedalWalker: neither walks** (the course's end is worth about +300). The defaults'
-#   walker made long episodes (50 in 60k steps) of about -167 and tests at -181.1; the
-#   changed settings made short ones (244 episodes) and test at -26.9, which is not walking
-#   either. At 150k steps the benchmark gives -122 ± 14 (the population std of three seeds' means); the zoo's 197 took
-#   a million steps.
+# **MountainCar: exploration decides it.** With the tutorial's noise the agent learned to stand
+# still (test -0.0): pushing costs a little, and jiggling noise never showed it the reward at
+# the top, so doing nothing is the best it knows. With Ornstein-Uhlenbeck noise the training
+# average stayed below zero until about 35k steps, then climbed to about 90, and the noise-free
+# test scores 92.4, level with the zoo's DDPG ([93.5](https://github.com/DLR-RM/rl-baselines3-zoo/blob/master/benchmark.md),
+# after far more steps). On three seeds the benchmark's same settings gave
+# [92.0, 63.4 and -99.9](../benchmarks/README.md#across-environments-five-tasks-three-seeds-each):
+# one seed in three never finds the hilltop.
+
+# %% [markdown] tags=["solution"]
+# ### LunarLander: the changed settings collapsed on this seed
 #
-# What it takes, then: exploration that suits the task (OU noise for the sparse mountain
-# car, where it made the difference between nothing and the goal), warm-up and smaller
-# noise for the two bodies (better training curves here, not yet better tests), and above
-# all budget: 50k steps is enough for the mountain car on some seeds, LunarLander needs
-# 150k or more, and BipedalWalker a million.
+# The defaults' lander improved steadily and tests at 239.4: on this seed, within this budget,
+# it lands. The changed settings' run fell apart the moment its random warm-up ended: the
+# training average dropped from about -200 to about -1 000 and never came back, in episodes
+# so short that the run made 657 of them (the defaults: 87) and tests at -880.4. The benchmark's
+# three seeds of the same settings, at a longer budget, gave
+# [233.2, -18.3 and 133.0](../benchmarks/README.md#across-environments-five-tasks-three-seeds-each).
+# So this is one run's failure, not a verdict on the settings; why it failed is not measured
+# here (notebook 07's diagnostics, the critic's estimates and the actions' distance from their
+# bounds, are where to look). What it does show is how far one seed can mislead.
+
+# %% [markdown] tags=["solution"]
+# ### BipedalWalker: neither walks
+#
+# A walker that reaches the end of the course earns about +300. Both arms test far below zero
+# (-162.9 for the defaults, -180.3 changed): neither walks. With a longer budget the benchmark's
+# three seeds give [-122.1 ± 16.5](../benchmarks/README.md#across-environments-five-tasks-three-seeds-each)
+# (mean ± sample std of the seeds' means), still far from walking; the zoo's DDPG needed a
+# million steps.
+#
+# What it takes, then: exploration that suits the task (OU noise for the sparse mountain car,
+# where it made the difference between nothing and the goal), and above all budget and seeds.
+# A warm-up with smaller noise for the two bodies helped neither here, and on LunarLander one
+# seed shows it going badly wrong; the benchmark's seeds are the fairer judge.
 
 # %% [markdown]
 # ## Going further
