@@ -7,6 +7,10 @@ import os
 os.environ.setdefault("DDPG_QUICK", "1")
 os.environ.setdefault("TF_CPP_MIN_LOG_LEVEL", "2")
 os.environ.setdefault("MPLBACKEND", "module://matplotlib_inline.backend_inline")
+# Ray starts its workers at nice 15; under ``make test`` the other xdist worker keeps a core busy
+# at nice 0, so a Ray worker got a sliver of a core and took minutes to import TensorFlow
+# (tests/test_tune.py, the runner's Ray backend). At nice 0 they share the cores fairly.
+os.environ.setdefault("RAY_worker_niceness", "0")
 
 
 def pytest_configure(config):

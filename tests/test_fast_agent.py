@@ -25,27 +25,26 @@ def assert_same_weights(first, second):
 
 
 @pytest.mark.parametrize("options", OPTIONS)
-def test_updates_give_the_readable_agents_losses_and_weights(options):
-    core, fast = agent_with_transitions(200, **options), agent_with_transitions(200, fast=True, **options)
-    assert type(fast).__name__.startswith("Fast") and not type(core).__name__.startswith("Fast")
-    for steps in (1, 2, 1):  # each distinct steps compiles new programs for both agents: two are enough
-        np.testing.assert_equal(fast.update(32, steps=steps), core.update(32, steps=steps))  # NaN: TD3's first
-    assert_same_weights(core, fast)
-
-
-@pytest.mark.parametrize("options", OPTIONS)
-@pytest.mark.parametrize("update_every", [1, 10])
-def test_train_gives_the_readable_agents_run(options, update_every):
+def test_training_and_grouped_updates_give_the_readable_agents_run_losses_and_weights(options):
+    """One run in the tutorial's rhythm (an update per step: the fused update and its prepared
+    actions), then grouped updates of 2 and 1 steps on what that run stored: the same returns, losses
+    and weights. (One test per option set, where there were two, a run and updates on random
+    transitions: each agent compiles two call sizes instead of four, and the updates now also start
+    from a trained agent.)"""
     env = gym.make("Pendulum-v1")
-    runs = []
+    agents, runs = [], []
     for fast in (False, True):
         agent = make_agent(env, fast, hidden_units=(32, 32), seed=0, **options)
         if fast:
             agent.start_training = lambda every: None  # numpy acting off: TensorFlow's actions, bit for bit
-        runs.append((agent, train(agent, env, 3, max_steps=60, batch_size=32, seed=0, update_every=update_every,
-                                  verbose=False)))  # fmt: skip
-    (core, core_run), (fast, fast_run) = runs
-    assert list(core_run) == list(fast_run)
+        runs.append(list(train(agent, env, 2, max_steps=60, batch_size=32, seed=0, update_every=1, verbose=False)))
+        agents.append(agent)
+    core, fast = agents
+    assert type(fast).__name__.startswith("Fast") and not type(core).__name__.startswith("Fast")
+    assert runs[0] == runs[1]
+    assert_same_weights(core, fast)
+    for steps in (2, 1):  # the grouped call, then a single one after it
+        np.testing.assert_equal(fast.update(32, steps=steps), core.update(32, steps=steps))  # NaN: TD3's skipped actor
     assert_same_weights(core, fast)
 
 

@@ -17,6 +17,9 @@ from ddpg_tf.fast import FastDDPGAgent, FastPrioritizedDDPGAgent, FastTD3Agent
 from ddpg_tf.training import compiled_sizes
 
 EPISODES, STEPS, BATCH = 2, 60, 16
+# Which hooks run is fixed when the step is traced, with or without XLA: without it an agent's
+# first update compiles in a fraction of the time, and these tests build two dozen agents.
+SMALL = {"hidden_units": (8,), "seed": 0, "jit_compile": False}
 COMPILED_HOOKS = ("train_step", "critic_step", "actor_step", "bellman_targets", "target_actions", "target_q",
                   "critic_loss", "actor_loss", "update_target_networks")  # fmt: skip
 ACTOR_HOOKS = ("actor_step", "actor_loss", "update_target_networks")  # TD3 runs them every policy_delay steps
@@ -105,7 +108,7 @@ def expected_counts(update_every):
 @pytest.mark.parametrize("update_every", [1, 10, "episode"])
 def test_every_hook_runs_in_train(base, update_every):
     env = gym.make("Pendulum-v1")
-    agent = counting(base).from_env(env, hidden_units=(8,), seed=0)
+    agent = counting(base).from_env(env, **SMALL)
     train(agent, env, EPISODES, max_steps=STEPS, batch_size=BATCH, update_every=update_every, verbose=False)
     calls, learned, gradient_steps = expected_counts(update_every)
     assert agent.python_calls == {"get_action": EPISODES * STEPS, "update": calls}
@@ -118,7 +121,7 @@ def test_every_hook_runs_in_train(base, update_every):
 @pytest.mark.parametrize("update_every", [1, 10])
 def test_td3_runs_the_actor_hooks_every_policy_delay_steps(base, update_every):
     env = gym.make("Pendulum-v1")
-    agent = counting(base).from_env(env, hidden_units=(8,), seed=0)  # the paper's delay of 2
+    agent = counting(base).from_env(env, **SMALL)  # the paper's delay of 2
     train(agent, env, EPISODES, max_steps=STEPS, batch_size=BATCH, update_every=update_every, verbose=False)
     runs = {name: int(count.numpy()) for name, count in agent.runs.items()}
     steps = expected_counts(update_every)[2]
@@ -134,7 +137,7 @@ def test_an_overridden_train_step_is_what_trains(base, update_every):
             return Losses(self.critic_step(batch), 0.0)
 
     env = gym.make("Pendulum-v1")
-    agent = CriticOnly.from_env(env, hidden_units=(8,), seed=0)
+    agent = CriticOnly.from_env(env, **SMALL)
     actor, critic = [w.copy() for w in agent.actor.get_weights()], [w.copy() for w in agent.critic.get_weights()]
     train(agent, env, EPISODES, max_steps=STEPS, batch_size=BATCH, seed=0, update_every=update_every, verbose=False)
     assert all(np.array_equal(a, b) for a, b in zip(actor, agent.actor.get_weights(), strict=True))
@@ -154,7 +157,7 @@ def test_an_override_changes_the_result(update_every):
             return super().bellman_targets(2.0 * rewards, next_states, dones)
 
     env = gym.make("Pendulum-v1")
-    plain, frozen, doubled = (cls.from_env(env, hidden_units=(8,), seed=0) for cls in (DDPGAgent, FrozenTargets,
+    plain, frozen, doubled = (cls.from_env(env, **SMALL) for cls in (DDPGAgent, FrozenTargets,
                                                                                         DoubledRewards))  # fmt: skip
     start = [w.copy() for w in frozen.target_critic.get_weights()]
     runs = [train(agent, env, EPISODES, max_steps=STEPS, batch_size=BATCH, seed=0, update_every=update_every,

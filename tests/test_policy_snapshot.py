@@ -60,8 +60,18 @@ def test_train_never_acts_with_weights_older_than_the_last_update(countdown_env,
     assert len(set(taken)) > 5  # new copies were taken as the weights changed
 
 
-def test_update_every_n_still_learns_pendulum_quickly():
+class FlippedActorLoss(FastDDPGAgent):
+    """A broken update: the actor descends the critic's estimate instead of ascending it."""
+
+    def actor_loss(self, states):
+        return -super().actor_loss(states)
+
+
+@pytest.mark.parametrize("agent_class, learns", [(FastDDPGAgent, True), (FlippedActorLoss, False)],
+                         ids=["intact", "broken-update"])  # fmt: skip
+def test_update_every_n_still_learns_pendulum_quickly(agent_class, learns):
+    """20 episodes, 50 updates every 50 steps; the broken update (reversed actor gradient) must fail."""
     env = gym.make("Pendulum-v1")
-    agent = FastDDPGAgent.from_env(env, seed=0)
-    history = train(agent, env, num_episodes=30, seed=0, update_every=50, verbose=False)
-    assert np.mean(history[-5:]) > np.mean(history[:5]) + 500
+    agent = agent_class.from_env(env, seed=0)
+    history = train(agent, env, num_episodes=20, seed=0, update_every=50, verbose=False)
+    assert (np.mean(history[-5:]) > np.mean(history[:5]) + 500) == learns

@@ -60,14 +60,27 @@ def test_moving_average_matches_the_progress_line():
     np.testing.assert_allclose(moving_average(values, 10)[[0, 9, 24]], [0.0, 4.5, np.mean(values[15:25])])
 
 
-def test_short_pendulum_run_learns():
-    """30 episodes with the tutorial's settings: the pendulum goes from flailing to balancing."""
+class FlippedActorLoss(DDPGAgent):
+    """A broken update: the actor descends the critic's estimate instead of ascending it."""
+
+    def actor_loss(self, states):
+        return -super().actor_loss(states)
+
+
+@pytest.mark.parametrize("agent_class, learns", [(DDPGAgent, True), (FlippedActorLoss, False)],
+                         ids=["intact", "broken-update"])  # fmt: skip
+def test_short_pendulum_run_learns(agent_class, learns):
+    """30 episodes with the tutorial's settings: the pendulum goes from flailing to balancing.
+
+    The broken update is the check's own mutation test: the same run with the actor's gradient
+    reversed must fail both criteria, or they would pass whatever the update did.
+    """
     env = gym.make("Pendulum-v1")
-    agent = DDPGAgent.from_env(env, seed=0)
+    agent = agent_class.from_env(env, seed=0)
     history = train(agent, env, num_episodes=30, seed=0, verbose=False)
     test_rewards = test_agent(agent, env, episodes=5, seed=100, verbose=False)
-    assert np.mean(history[-5:]) > np.mean(history[:5]) + 500
-    assert np.mean(test_rewards) > -400  # untrained, noise-free: about -1200 here
+    assert (np.mean(history[-5:]) > np.mean(history[:5]) + 500) == learns
+    assert (np.mean(test_rewards) > -400) == learns  # untrained, noise-free: about -1200 here
 
 
 def test_command_line_trains_saves_and_tests(tmp_path):
