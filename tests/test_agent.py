@@ -100,19 +100,12 @@ def test_compiled_update_moves_targets_by_tau():
         np.testing.assert_allclose(target_new, 0.25 * online_new + 0.75 * target_old, rtol=1e-5, atol=1e-6)
 
 
-def test_update_of_n_steps_in_one_call_equals_n_single_updates():
-    one_call, single = filled_agent(), filled_agent()
-    one_call.update(32, steps=5)
-    for _ in range(5):
-        single.update(32)
-    for a, b in zip(all_weights(one_call), all_weights(single)):
-        np.testing.assert_allclose(a, b, rtol=1e-4, atol=1e-6)
-
-
-def test_update_of_n_steps_reports_the_mean_of_the_single_steps_losses():
+def test_update_of_n_steps_in_one_call_equals_n_single_updates_and_reports_their_mean_losses():
     one_call, single = filled_agent(), filled_agent()
     critic_mean, actor_mean = one_call.update(32, steps=5)
     steps = [single.update(32) for _ in range(5)]  # the same batches and weights, step by step
+    for a, b in zip(all_weights(one_call), all_weights(single)):
+        np.testing.assert_allclose(a, b, rtol=1e-4, atol=1e-6)
     assert critic_mean == pytest.approx(np.mean([critic for critic, _ in steps]), rel=1e-4)
     assert actor_mean == pytest.approx(np.mean([actor for _, actor in steps]), rel=1e-4)
     assert len({round(critic, 6) for critic, _ in steps}) > 1  # the steps' losses differ, so the mean is a real one

@@ -10,11 +10,13 @@ from ddpg_tf import DDPGAgent, TD3Agent, train
 from ddpg_tf.experiments.cli import main
 from ddpg_tf.hyperparameters import Hyperparameters
 
-SMALL = {"hidden_units": (16, 8), "seed": 0}
+# TD3's logic is the same with or without XLA (the fast and readable agents' XLA programs are
+# compared bit for bit in test_fast_agent.py); without it each agent here starts in a fraction of the time.
+SMALL = {"hidden_units": (16, 8), "seed": 0, "jit_compile": False}
 
 
 def filled_agent(**options):
-    return agent_with_transitions(64, **options)
+    return agent_with_transitions(64, **{"jit_compile": False, **options})
 
 
 def shift_output_bias(critic, amount):
@@ -117,7 +119,7 @@ def test_all_options_off_is_the_default_agent_and_trains_identically():
 
 
 def test_a_saved_td3_agent_resumes_exactly(tmp_path):
-    options = Hyperparameters.td3(hidden_units=(16, 8), seed=0).to_dict()
+    options = Hyperparameters.td3(hidden_units=(16, 8), seed=0, jit_compile=False).to_dict()
     agent = filled_agent(**options)
     for _ in range(3):
         agent.update(16)
