@@ -114,12 +114,12 @@ for name, path in paths.items():
 # reached 0.70, five times the Gaussian's.
 #
 # Its std of 0.37 is this one path's spread about its own mean, and says little about the
-# size of the process. The OU value remembers its past for about $1/(\theta\,\Delta t)$
-# steps (667 with the package's $\theta = 0.15$ and $\Delta t = 0.01$), longer than these 600
-# steps, so one path drifts through only a part of the range the process covers over many
+# size of the process. The OU value remembers its past for about $1/(\theta\,\Delta t) = 667$
+# steps (with the package's $\theta = 0.15$ and $\Delta t = 0.01$), longer than these paths,
+# so one path drifts through only a part of the range the process covers over many
 # paths. The size that matters for exploration is the noise's root mean square about zero,
-# averaged over paths; the recursion below gives it, and over 600 steps after a reset it
-# is well above this path's 0.37 (and below its average over a whole MountainCar episode).
+# averaged over paths; the recursion below gives it: 0.669 over 600 steps after a reset, well
+# above this path's 0.37, and more over a whole MountainCar episode.
 #
 # At the same $\sigma$ the two kinds of noise are therefore not the same size, which
 # matters for any comparison of the two. After a reset the OU value's variance grows from
@@ -146,6 +146,7 @@ for _ in range(200):
     squares.append(np.mean([process.sample()[0] ** 2 for _ in range(999)]))
 print(f"OU noise, sigma 0.5, over a 999-step episode: RMS {ou_rms(0.5, 999):.3f} from the recursion, "
       f"{np.sqrt(np.mean(squares)):.2f} over 200 sampled episodes")
+print(f"OU noise, sigma 0.5, over the 600 steps of the paths above: RMS {ou_rms(0.5, 600):.3f} from the recursion")
 print(f"Gaussian noise, sigma 0.5: RMS 0.5 at every step; the control in section 3 uses sigma {OU_RMS}")
 
 # %% [markdown]
