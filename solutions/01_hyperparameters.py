@@ -269,6 +269,11 @@ if records is not None:
 #   training: each seed's test episodes start from the same states whatever the
 #   hyperparameter, and the per-seed lists move together. A difference that holds on every
 #   seed means more than one in the means.
+
+
+# %% [markdown] tags=["solution"]
+# ### Values too large or too small
+#
 # * **Too large an actor learning rate breaks learning**: `actor_lr=0.01` failed on all three
 #   seeds, the clearest effect in the sweep. The actor follows the critic's gradient, and big
 #   steps on a critic that is still wrong throw the policy far off, so it never gathers the
@@ -276,7 +281,7 @@ if records is not None:
 # * **Too slow a critic or target slows learning within this budget**: `critic_lr=0.0002`
 #   learned on one seed of three and `tau=0.001` on none (part-way there). Both make the
 #   Bellman targets follow the data more slowly; whether they catch up with more episodes
-#   needs a longer budget, not a conclusion from 40 episodes.
+#   needs a longer budget, not a conclusion from this one.
 # * **Faster than the defaults cost a seed or two**: `critic_lr=0.02` lost one (-430) and
 #   `tau=0.05` two (-354 and -251).
 # * **The noise barely mattered here**: `noise_stddev` 0.05 and 0.5 lost no seed. With

@@ -406,19 +406,23 @@ for name in SPREAD_VARIANTS:
 # ## What the run shows
 #
 # This run: Pendulum-v1, the tutorial's settings (one gradient step per environment step),
-# 50 episodes per run, seeds 0 to 4, one change per variant, on a 2-core CPU beside other
+# 50 episodes per run, five seeds, one change per variant, on a 2-core CPU beside other
 # work; the numbers are in the tables above. Five seeds and a short budget: read these as
 # what happened here, not as a ranking.
 #
-# * **Plain DDPG learned on all five seeds**, its 5-episode average passing -400 by episode
-#   12 to 23.
+# * **Plain DDPG learned on all five seeds**, its average over five episodes passing -400 by
+#   episode 12 to 23.
 # * **Prioritized replay matched it on four seeds and failed on seed 3** (-803.4). Pendulum's
 #   reward is dense and every transition is informative; the paper's gains were on Atari,
 #   where a few rare transitions matter most.
 # * **Parameter noise learned more slowly and less reliably**: it passed -400 only at about
-#   episode 34, on three seeds, and its seed 3 collapsed to one torque everywhere (spread
-#   0.00, test -1534.3). The adaptive scale starts from a guess that it has to adapt away
-#   from.
+#   episode 34, on three seeds, and its seed 3 collapsed to one torque everywhere (test
+#   -1534.3). The adaptive scale starts from a guess that it has to adapt away from.
+
+
+# %% [markdown] tags=["solution"]
+# ### Layer normalisation and the output layer's initialisation
+#
 # * **Layer normalisation alone failed on all five seeds**, and the probe states show why:
 #   each of its actors ends with a torque spread of 0.00, at the bound in every probe state,
 #   the same torque everywhere. In the spread plot most actors of every variant drop to a
@@ -432,12 +436,15 @@ for name in SPREAD_VARIANTS:
 #   layer norm, the paper's output layers learned on four seeds; on seed 4 the actor escaped
 #   the collapse only late (the purple line that jumps in the spread plot) and tested at
 #   -1260.2.
+
+
+# %% [markdown] tags=["solution"]
+# ### What to take away
 #
-# So the earlier conclusion "layer norm does not learn" was a conclusion about layer norm
+# The earlier conclusion "layer norm does not learn" was a conclusion about layer norm
 # with Keras' default output layer. With the initialisation that OpenAI Baselines paired
 # it with, it learned on most seeds, and what remains is the same failure, now measurable:
-# watch the actor's spread on fixed states, and a run that sits at 0.00 is lost.
+# watch the actor's spread on fixed states, and a run that sits at zero spread is lost.
 #
-# The exercise to take away: an improvement from a paper is a hypothesis for your task,
-# and a comparison on several seeds at equal budget, with a diagnostic that shows *why* a
-# run fails, is how to check it.
+# An improvement from a paper is a hypothesis for your task, and a comparison on several
+# seeds at equal budget, with a diagnostic that shows *why* a run fails, is how to check it.

@@ -332,30 +332,40 @@ if ready:
 # ## What the run shows
 #
 # This run: the tutorial's agent, seed 0, 60 episodes, a snapshot every 10 episodes, on a
-# 2-core CPU machine beside a long training run on the same core, so the progress bar's time
-# above is longer than the run takes alone.
+# CPU machine beside a long training run on the same core, so the progress bar's time above
+# is longer than the run takes alone.
 #
 # * **The level of $Q$ is learned first.** The snapshot at episode 0 is taken after about 140
-#   gradient steps on that episode's own transitions (updates start once 64 are stored), so
+#   gradient steps on that episode's own transitions (updates start once a batch is stored), so
 #   the critic has begun but knows little: its mean $Q$ is -11, -4 and -1 for the three states
-#   (the legend) and the whole torque range changes $Q$ by only 0.1 to 0.4. By episode 50 the
+#   (the legend), and the whole torque range changes $Q$ by less than one. By episode 50 the
 #   means have dropped to -261 (hanging down), -147 (horizontal) and -19 (upright): the
 #   ordering of how much cost is still to come from each state, which is what $Q$ estimates.
+
+
+# %% [markdown] tags=["solution"]
+# ### Across actions, Q varies little
+#
 # * **Across actions, $Q$ varies little.** At episode 50 the whole torque range changes $Q$ by
 #   14.2, 13.2 and 2.0 in the three states, against levels in the hundreds: one step's torque
 #   matters little when about $1 / (1 - \gamma) = 100$ discounted steps follow. That is why the
 #   plot shows each curve minus its mean: drawn at their levels, the curves look flat.
+
+
+# %% [markdown] tags=["solution"]
+# ### The actor and the critic's slope
+#
 # * **The actor follows the slope where there is one.** For the hanging and the horizontal
 #   states the curves fall from left to right from episode 10 on, and the actor's torque
 #   went to full negative torque and stayed there from episode 20 on. The $\arg\max$ of $Q$
-#   agrees at most snapshots; where it does not (-1.64 and -1.68 for the hanging state at
-#   episodes 30 and 50) the curve is nearly level between that point and -2, so the actor's
-#   -2 gives up almost nothing.
+#   agrees at most snapshots; where it does not (two snapshots of the hanging state, in the printed
+#   lines above) the curve is nearly level between that point and the bound, so the
+#   actor's full negative torque gives up almost nothing.
 # * **Where the curve is flattest, the two part a little.** For the upright state the curve
-#   spanned 8.2 at episode 10, rising toward +2, and the actor chose +1.94. By episode 50 the
-#   span was 2.0, the $\arg\max$ of $Q$ had moved to +1.4 and the actor stayed at +1.88. The
-#   deterministic policy gradient only follows the critic's slope at the actor's own action,
-#   and a nearly flat critic gives it little to follow.
+#   spanned 8.2 at episode 10, rising toward the positive bound, and the actor chose +1.94. By
+#   episode 50 the span was 2.0, the $\arg\max$ of $Q$ had moved to +1.4 and the actor stayed
+#   at +1.88. The deterministic policy gradient only follows the critic's slope at the actor's
+#   own action, and a nearly flat critic gives it little to follow.
 #
 # One seed and six snapshots: the numbers describe this run, not DDPG in general. Try
 # other states (the tutorial's plot for a state of your choice) and a denser `EVERY`.
