@@ -668,8 +668,9 @@ plt.show()
 # has three runs, 112.5, 197.2 and 48.7. Their IQM, 119.5, sits below our default runs'
 # 146.1, and the probability that one of them tests above one of ours is 0.47 with an
 # interval from 0.00 to 0.87. Three runs rank nothing, but they show no lift toward the
-# zoo's 230.2. Stable-Baselines3's own DDPG, storing cut-offs as terminal as the zoo's SB3
-# 1.0 did, has one run so far, 156.7, in the same range. So the answer on LunarLander, from
+# zoo's 230.2. Stable-Baselines3's own DDPG has one run of each handling so far, both in the
+# same range: bootstrapping cut-offs as ours do and storing them as terminal as the zoo's SB3
+# 1.0 did (the table's two SB3 rows). So the answer on LunarLander, from
 # these runs: the zoo's handling of cut-offs does not explain its figure; one run's good
 # final policy does, as its own agent showed above. On BipedalWalker our one such run tests
 # at −116.9 and trained like our other runs, not like the zoo's: none of the differences
