@@ -31,3 +31,16 @@ def fill(agent: DDPGAgent, transitions: int, data_seed: int = 0, terminal_every:
 def weights_of(agent: DDPGAgent) -> list[np.ndarray]:
     """Every network's weights, in a fixed order."""
     return [w for _, model in sorted(agent.networks().items()) for w in model.get_weights()]
+
+
+def with_flipped_actor_loss(base: type) -> type:
+    """``base`` with a broken update: its actor descends the critic's estimate instead of ascending it.
+
+    The learning tests' own mutation test: a run with this update must fail their criteria.
+    """
+
+    class FlippedActorLoss(base):
+        def actor_loss(self, states):
+            return -super().actor_loss(states)
+
+    return FlippedActorLoss

@@ -3,6 +3,7 @@
 import gymnasium as gym
 import numpy as np
 import pytest
+from helpers import with_flipped_actor_loss
 
 from ddpg_tf import Actor, train
 from ddpg_tf.fast import FastDDPGAgent, numpy_forward, policy_snapshot
@@ -60,14 +61,8 @@ def test_train_never_acts_with_weights_older_than_the_last_update(countdown_env,
     assert len(set(taken)) > 5  # new copies were taken as the weights changed
 
 
-class FlippedActorLoss(FastDDPGAgent):
-    """A broken update: the actor descends the critic's estimate instead of ascending it."""
-
-    def actor_loss(self, states):
-        return -super().actor_loss(states)
-
-
-@pytest.mark.parametrize("agent_class, learns", [(FastDDPGAgent, True), (FlippedActorLoss, False)],
+@pytest.mark.parametrize("agent_class, learns",
+                         [(FastDDPGAgent, True), (with_flipped_actor_loss(FastDDPGAgent), False)],
                          ids=["intact", "broken-update"])  # fmt: skip
 def test_update_every_n_still_learns_pendulum_quickly(agent_class, learns):
     """20 episodes, 50 updates every 50 steps; the broken update (reversed actor gradient) must fail."""

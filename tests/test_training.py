@@ -9,6 +9,7 @@ import gymnasium as gym
 import imageio.v2 as imageio
 import numpy as np
 import pytest
+from helpers import with_flipped_actor_loss
 
 from ddpg_tf import DDPGAgent, moving_average, plot_rewards, test_agent, train
 
@@ -60,14 +61,7 @@ def test_moving_average_matches_the_progress_line():
     np.testing.assert_allclose(moving_average(values, 10)[[0, 9, 24]], [0.0, 4.5, np.mean(values[15:25])])
 
 
-class FlippedActorLoss(DDPGAgent):
-    """A broken update: the actor descends the critic's estimate instead of ascending it."""
-
-    def actor_loss(self, states):
-        return -super().actor_loss(states)
-
-
-@pytest.mark.parametrize("agent_class, learns", [(DDPGAgent, True), (FlippedActorLoss, False)],
+@pytest.mark.parametrize("agent_class, learns", [(DDPGAgent, True), (with_flipped_actor_loss(DDPGAgent), False)],
                          ids=["intact", "broken-update"])  # fmt: skip
 def test_short_pendulum_run_learns(agent_class, learns):
     """30 episodes with the tutorial's settings: the pendulum goes from flailing to balancing.
