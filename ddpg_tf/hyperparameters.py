@@ -180,10 +180,10 @@ def options_in_use(config: Hyperparameters) -> list[str]:
 def check_options_belong(config: Hyperparameters, class_name: str, handles: frozenset[str]) -> None:
     """Refuse a setting the agent class would silently ignore (``handles``: the options it implements)."""
     for name in options_in_use(config):
-        home = OPTION_HOMES[name]
         if name not in handles:
-            raise ValueError(f"{name}={getattr(config, name)!r} is not an option of {class_name}: use {home}, or "
-                             f"ddpg_tf.make_agent(..., {name}=...), which picks the class from the settings")
+            raise ValueError(f"{name}={getattr(config, name)!r} is not an option of {class_name}: use "
+                             f"{OPTION_HOMES[name]}, or ddpg_tf.make_agent(..., {name}=...), which picks the class "
+                             "from the settings")
 
 
 def _field_named(name: str) -> dataclasses.Field:

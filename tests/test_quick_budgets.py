@@ -70,7 +70,8 @@ def unshrunk_runs(source: str) -> list[str]:
 
 @pytest.mark.parametrize("path", SOURCES, ids=lambda p: f"{p.parent.name}/{p.name}")
 def test_every_long_run_shrinks_in_quick_mode(path):
-    assert not unshrunk_runs(path.read_text()), unshrunk_runs(path.read_text())
+    found = unshrunk_runs(path.read_text())
+    assert not found, found
 
 
 def test_the_guard_finds_a_full_length_run():
