@@ -6,8 +6,9 @@ them). This script restores each trained agent and measures, from ``--states`` s
 states with ``--rollouts`` rollouts each (LunarLander's engines scatter at random, so one
 rollout per state is not the policy's value):
 
-* the estimate of the critic the Bellman target uses (the smaller of TD3's twins) and
-  critic 1's, against the noise-free policy's true discounted return;
+* the smaller of TD3's two online critics at the online actor's action (``twin_min_*``:
+  the minimum the Bellman target takes, though the target takes it over the target
+  networks) and critic 1's, against the noise-free policy's true discounted return;
 * for TD3, also the return of the smoothed policy (target smoothing's noise on the
   actions), whose value the smoothed target teaches: their gap is the underestimate that
   smoothing makes by construction.
@@ -81,8 +82,8 @@ def main() -> None:
             record = measure(name, seed, CHECKPOINTS / name / f"seed{seed}", args.states, args.rollouts)
             target.write_text(json.dumps(record))
             smoothing = f", smoothing gap {record['smoothing_gap']:+.1f}" if "smoothing_gap" in record else ""
-            print(f"{name} seed {seed}: target critic {record['target_estimate']:+.1f}, critic 1 "
-                  f"{record['estimate']:+.1f}, true return {record['return']:+.1f}: bias {record['target_bias']:+.1f}"
+            print(f"{name} seed {seed}: smaller online twin {record['twin_min_estimate']:+.1f}, critic 1 "
+                  f"{record['estimate']:+.1f}, true return {record['return']:+.1f}: bias {record['twin_min_bias']:+.1f}"
                   f"{smoothing} ({record['seconds']:.0f} s)", flush=True)  # fmt: skip
 
 

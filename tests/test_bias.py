@@ -36,13 +36,13 @@ def test_the_probe_records_during_training_without_changing_it():
     assert [(r["episode"], r["steps"], len(r["returns"])) for r in probes[0].records] == [(1, 80, 2), (3, 160, 2)]
 
 
-def test_the_target_estimate_is_the_smaller_twin_and_rollouts_average():
+def test_the_twin_min_estimate_is_the_smaller_online_twin_and_rollouts_average():
     from ddpg_tf.algorithms.td3 import TD3Agent
 
     agent = TD3Agent(3, 1, 2.0, hidden_units=(16,), seed=0)
     measured = estimate_and_return(agent, "Pendulum-v1", [5, 6], horizon=50, rollouts=2, smoothed=True)
     env = gym.make("Pendulum-v1")
-    for seed, q1, target in zip([5, 6], measured["estimates"], measured["target_estimates"]):
+    for seed, q1, target in zip([5, 6], measured["estimates"], measured["twin_min_estimates"]):
         start = np.asarray(env.reset(seed=seed)[0], np.float32)[None]
         action = agent.actor(start)
         q2 = float(agent.critic_2(start, action)[0, 0])
@@ -113,8 +113,88 @@ def test_the_probe_measures_replayed_states_without_changing_the_run():
     replayed = [record["replayed"] for record in probes[0].records]
     assert [len(r["returns"]) for r in replayed] == [6, 6]
     for r in replayed:
+        assert r["twin_min_bias"] == pytest.approx(np.mean(r["twin_min_estimates"]) - r["return"])
         assert r["bias"] == pytest.approx(np.mean(r["estimates"]) - r["return"])
-        assert all(t <= q + 1e-6 for t, q in zip(r["estimates"], r["q1_estimates"]))  # the smaller twin
+        assert all(t <= q + 1e-6 for t, q in zip(r["twin_min_estimates"], r["estimates"]))  # the smaller twin
         assert r["smoothing_gap"] == pytest.approx(r["return"] - r["smoothed_return"])
     with pytest.raises(ValueError, match="replayed state of LunarLander-v3"):
         BiasProbe(agent, "LunarLander-v3", every=1, replayed=4)
+
+
+def test_pendulum_in_numpy_gives_the_environments_returns():
+    """The batched physics of the paper-scale probe against gymnasium's own Pendulum, state by state.
+
+    Equal to about 1e-13: numpy's sine and cosine over an array may round the last bit
+    differently from the same functions on one number, and 250 steps carry that along.
+    """
+    from ddpg_tf.analysis.pendulum_rollouts import pendulum_returns
+    from ddpg_tf.fast.numpy_policy import numpy_forward
+
+    agent = DDPGAgent(3, 1, 2.0, hidden_units=(16,), seed=3)
+    forward = numpy_forward(agent.actor)
+    rng = np.random.default_rng(0)
+    theta, speed = rng.uniform(-np.pi, np.pi, 6), rng.uniform(-8, 8, 6)
+    observations = np.stack([np.cos(theta), np.sin(theta), speed], axis=1).astype(np.float32)
+    observations[0] = [-1.0, 0.0, 0.0]  # hanging at rest, where episodes start
+    def noise_stream():  # the same noise for both paths: one generator each, seeded alike
+        rng = np.random.default_rng(1)
+        return lambda a: np.clip(a + rng.normal(0, 0.5, a.shape), -2, 2).astype(np.float32)
+
+    for noisy in (False, True):
+        perturb = noise_stream() if noisy else None
+        returns, first = pendulum_returns(observations, forward, 0.99, 250, perturb=perturb)
+        envs = [gym.make("Pendulum-v1").unwrapped for _ in observations]
+        states, totals = observations.copy(), np.zeros(len(envs))
+        replay = noise_stream() if noisy else None
+        for env, observation in zip(envs, observations):
+            env.reset(seed=0)
+            env.state = np.array([np.arctan2(float(observation[1]), float(observation[0])), float(observation[2])])
+        discount = 1.0  # a running product, as the probes discount (0.99**t differs in the last bits)
+        for t in range(250):
+            actions = forward(states) if replay is None else replay(forward(states))
+            if t == 0:
+                np.testing.assert_array_equal(first, actions)
+            for i, env in enumerate(envs):
+                states[i], reward, *_ = env.step(actions[i])
+                totals[i] += discount * float(reward)
+            discount *= 0.99
+        np.testing.assert_allclose(returns, totals, rtol=1e-12)
+    with pytest.raises(ValueError, match="rows of 3"):
+        pendulum_returns(observations[:, :2], forward, 0.99, 10)
+
+
+def test_the_smoothed_estimate_asks_the_critics_about_the_actions_the_smoothed_rollouts_took():
+    from ddpg_tf.algorithms.td3 import TD3Agent
+    from ddpg_tf.analysis.bias import _smoothing, replayed_states_bias
+    from ddpg_tf.fast.numpy_policy import numpy_forward
+
+    agent = TD3Agent(3, 1, 2.0, hidden_units=(16,), seed=0, target_policy_noise=0.2)
+    rng = np.random.default_rng(4)
+    theta = rng.uniform(-np.pi, np.pi, 5)
+    states = np.stack([np.cos(theta), np.sin(theta), rng.uniform(-2, 2, 5)], axis=1).astype(np.float32)
+    measured = replayed_states_bias(agent, "Pendulum-v1", states, horizon=20, smoothed=True)
+    first = _smoothing(agent, len(states))(numpy_forward(agent.actor)(states))  # the same stream's first draw
+    q1 = agent.critic(states, first).numpy()[:, 0]
+    q2 = agent.critic_2(states, first).numpy()[:, 0]
+    np.testing.assert_allclose(measured["smoothed_estimates"], np.minimum(q1, q2), rtol=1e-6)
+    assert measured["smoothed_estimates"] != pytest.approx(measured["twin_min_estimates"])  # other actions
+    differences = np.array(measured["smoothed_estimates"]) - np.array(measured["smoothed_returns"])
+    assert measured["smoothed_bias"] == pytest.approx(differences.mean())
+    assert measured["smoothed_bias_se"] == pytest.approx(differences.std(ddof=1) / np.sqrt(5))
+
+
+def test_each_bias_carries_its_standard_error_over_the_states():
+    from ddpg_tf.analysis.bias import replayed_states_bias
+
+    agent = DDPGAgent(3, 1, 2.0, hidden_units=(16,), seed=0)
+    rng = np.random.default_rng(2)
+    theta = rng.uniform(-np.pi, np.pi, 40)
+    states = np.stack([np.cos(theta), np.sin(theta), rng.uniform(-3, 3, 40)], axis=1).astype(np.float32)
+    measured = replayed_states_bias(agent, "Pendulum-v1", states, horizon=40)
+    differences = np.array(measured["estimates"]) - np.array(measured["returns"])
+    assert measured["bias_se"] == pytest.approx(differences.std(ddof=1) / np.sqrt(40)) and measured["bias_se"] > 0
+    assert measured["twin_min_bias_se"] == measured["bias_se"]  # DDPG: one critic
+    quarter = replayed_states_bias(agent, "Pendulum-v1", states[:10], horizon=40)
+    assert quarter["bias_se"] > measured["bias_se"]  # fewer states, a wider error
+    one = estimate_and_return(agent, "Pendulum-v1", [5], horizon=20)
+    assert np.isnan(one["bias_se"]) and np.isfinite(one["bias"])

@@ -228,8 +228,9 @@ def test_the_final_bias_is_the_trained_agents(tmp_path, name):
     trained, fresh = (preset(name).make_agent(env, seed=0, **small) for _ in range(2))
     load_checkpoint(trained, tmp_path)
     seeds = range(final_bias.START_SEEDS, final_bias.START_SEEDS + 3)
-    assert measured["target_estimates"] == estimate_and_return(trained, "Pendulum-v1", seeds, 60)["target_estimates"]
-    assert measured["target_estimates"] != estimate_and_return(fresh, "Pendulum-v1", seeds, 60)["target_estimates"]
+    for agent, same in ((trained, True), (fresh, False)):
+        again = estimate_and_return(agent, "Pendulum-v1", seeds, 60)["twin_min_estimates"]
+        assert (measured["twin_min_estimates"] == again) is same
     assert measured["episodes_trained"] == 2
     assert ("smoothing_gap" in measured) == name.startswith("zoo-td3")
     with pytest.raises(FileNotFoundError, match="no checkpoint"):

@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from ddpg_tf.agent import DDPGAgent
+from ddpg_tf.analysis.pendulum_rollouts import pendulum_returns
 from ddpg_tf.callbacks import Callback
 from ddpg_tf.fast.numpy_policy import numpy_forward
 
@@ -44,14 +45,11 @@ def estimate_and_return(
         others from the same start state with the environment's randomness reseeded (on
         LunarLander the engines' dispersion is random at every step).
     :param smoothed: also roll out the policy with TD3's target smoothing noise on its actions
-        (``target_policy_noise`` clipped to ``target_noise_clip``, fractions of the half-range):
-        the policy whose value the smoothed target teaches the critic.
-    :return: ``estimates`` (critic 1) and ``returns`` (one per seed), their means ``estimate``
-        and ``return``, and ``bias`` (mean estimate - mean return); ``target_estimates``,
-        ``target_estimate`` and ``target_bias`` for the critic the Bellman target uses (the
-        smaller of TD3's twins; critic 1 for DDPG); with ``smoothed``, ``smoothed_returns``,
-        ``smoothed_return`` and ``smoothing_gap`` (return - smoothed return: the part of an
-        underestimate that smoothing makes by construction).
+        (``target_policy_noise`` clipped to ``target_noise_clip``, fractions of the half-range),
+        first action included: the policy whose value the smoothed target teaches the critic.
+    :return: see ``_record``; every estimate is the online critics' at the online actor's
+        action (the probe asks what the agent believes of its policy now; the Bellman target
+        asks the target networks, which trail these by ``tau``).
     """
     import gymnasium as gym
 
@@ -59,11 +57,13 @@ def estimate_and_return(
         raise ValueError(f"rollouts must be >= 1, got {rollouts}")
     seeds = [int(seed) for seed in seeds]
     envs = [gym.make(env_id, **dict(env_kwargs or {})).unwrapped for _ in range(len(seeds) * rollouts)]
-    starts = [envs[i * rollouts].reset(seed=seed)[0] for i, seed in enumerate(seeds)]
-    estimates, target_estimates = _critic_estimates(agent, np.asarray(starts, np.float32))
+    starts = np.asarray([envs[i * rollouts].reset(seed=seed)[0] for i, seed in enumerate(seeds)], np.float32)
     forward = numpy_forward(agent.actor)  # numpy: rollouts are many small forward passes
 
-    def mean_returns(perturb: Any = None) -> list[float]:
+    def per_start(values: np.ndarray) -> np.ndarray:  # the mean over each start state's rollouts
+        return np.asarray(values, np.float64).reshape(len(seeds), rollouts, *np.shape(values)[1:]).mean(axis=1)
+
+    def returns_and_first_actions(perturb: Any = None) -> tuple[np.ndarray, np.ndarray]:
         states = []
         for i, seed in enumerate(seeds):
             for k in range(rollouts):
@@ -71,49 +71,102 @@ def estimate_and_return(
                 states.append(env.reset(seed=seed)[0])
                 if k > 0:  # the same start state, other randomness from here on
                     env.np_random = np.random.default_rng([seed, k])
-        totals = _discounted_returns(envs, states, forward, agent.gamma, horizon, perturb)
-        return [float(np.mean(totals[i * rollouts:(i + 1) * rollouts])) for i in range(len(seeds))]
+        totals, first = _discounted_returns(envs, states, forward, agent.gamma, horizon, perturb)
+        return per_start(totals), first
 
-    returns = mean_returns()
-    smoothed_returns = mean_returns(_smoothing(agent, seeds[0] if seeds else 0)) if smoothed else []
+    returns, _ = returns_and_first_actions()
+    smoothed_rollouts = None
+    if smoothed:
+        smoothed_returns, first_actions = returns_and_first_actions(_smoothing(agent, seeds[0] if seeds else 0))
+        # the critics at the very actions those rollouts began with, averaged like their returns
+        estimates_there = _critic_estimates(agent, np.repeat(starts, rollouts, axis=0), first_actions)
+        smoothed_rollouts = smoothed_returns, per_start(estimates_there[1])
     for env in envs:
         env.close()
-    estimate, true_return = float(np.mean(estimates)), float(np.mean(returns))
-    record = {"estimates": estimates, "returns": returns, "estimate": estimate, "return": true_return,
-              "bias": estimate - true_return, "target_estimates": target_estimates,
-              "target_estimate": float(np.mean(target_estimates)),
-              "target_bias": float(np.mean(target_estimates)) - true_return, "rollouts": rollouts}  # fmt: skip
-    if smoothed:
-        record.update(smoothed_returns=smoothed_returns, smoothed_return=float(np.mean(smoothed_returns)),
-                      smoothing_gap=true_return - float(np.mean(smoothed_returns)))  # fmt: skip
+    record = _record(agent, starts, returns, smoothed_rollouts)
+    record.update(estimate=float(np.mean(record["estimates"])),
+                  twin_min_estimate=float(np.mean(record["twin_min_estimates"])), rollouts=rollouts)  # fmt: skip
     return record
 
 
-def _critic_estimates(agent: DDPGAgent, states: np.ndarray) -> tuple[list[float], list[float]]:
-    """Critic 1's ``Q(s, mu(s))`` at each state, and the estimate the Bellman target uses (the smaller twin)."""
+def _record(agent: DDPGAgent, states: np.ndarray, returns: np.ndarray,
+            smoothed: tuple[np.ndarray, np.ndarray] | None) -> dict[str, Any]:  # fmt: skip
+    """The probe's record from its states and their true returns (the same keys for both probes).
+
+    ``estimates`` (critic 1's ``Q(s, mu(s))``, one per state), ``returns``, their means'
+    difference ``bias`` and its standard error over the states ``bias_se`` (the spread of
+    estimate - return over the states, over the square root of their number: how far another
+    draw of as many states could move the bias); ``twin_min_estimates``, ``twin_min_bias`` and
+    ``twin_min_bias_se`` for the smaller of the online twins (TD3; critic 1 again for DDPG).
+    With smoothing: ``smoothed_returns`` (the return of the policy with the target's smoothing
+    noise on every action), ``smoothed_estimates`` (the smaller twin at the perturbed first
+    actions those rollouts took), ``smoothed_return``, ``smoothed_bias`` and its
+    ``smoothed_bias_se``, and ``smoothing_gap`` (return - smoothed return: the part of an
+    underestimate that smoothing makes by construction).
+    """
+    q1, twin_min = _critic_estimates(agent, states)
+    returns = np.asarray(returns, np.float64)
+    record: dict[str, Any] = {"estimates": [float(q) for q in q1], "returns": [float(r) for r in returns],
+                              "return": float(returns.mean()),
+                              "twin_min_estimates": [float(q) for q in twin_min]}  # fmt: skip
+    for prefix, estimates in (("", q1), ("twin_min_", twin_min)):
+        record[f"{prefix}bias"], record[f"{prefix}bias_se"] = _mean_and_standard_error(estimates - returns)
+    if smoothed is not None:
+        smoothed_returns, smoothed_estimates = (np.asarray(v, np.float64) for v in smoothed)
+        record.update(smoothed_returns=[float(r) for r in smoothed_returns],
+                      smoothed_estimates=[float(q) for q in smoothed_estimates],
+                      smoothed_return=float(smoothed_returns.mean()),
+                      smoothing_gap=float(returns.mean() - smoothed_returns.mean()))  # fmt: skip
+        smoothed_differences = smoothed_estimates - smoothed_returns
+        record["smoothed_bias"], record["smoothed_bias_se"] = _mean_and_standard_error(smoothed_differences)
+    return record
+
+
+def _mean_and_standard_error(differences: np.ndarray) -> tuple[float, float]:
+    """The mean of per-state differences and its standard error (sample std / sqrt(n); nan for one state)."""
+    n = len(differences)
+    error = float(np.std(differences, ddof=1) / np.sqrt(n)) if n > 1 else float("nan")
+    return float(np.mean(differences)), error
+
+
+def _critic_estimates(agent: DDPGAgent, states: np.ndarray,
+                      actions: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
+    """Critic 1's ``Q(s, a)`` at each state, and the smaller of the online twins' (critic 1 for DDPG).
+
+    ``a`` is the online actor's ``mu(s)`` unless ``actions`` are given. Large batches go
+    through in chunks (the paper's thousand states are one probe).
+    """
     import tensorflow as tf
 
-    states = tf.constant(states)
-    actions = agent.actor(states)
-    q1 = agent.critic(states, actions).numpy()[:, 0]
+    q1, twin_min, chunk = [], [], 4096
     twin = getattr(agent, "critic_2", None)
-    target_q = np.minimum(q1, twin(states, actions).numpy()[:, 0]) if twin is not None else q1
-    return [float(q) for q in q1], [float(q) for q in target_q]
+    for start in range(0, len(states), chunk):
+        some_states = tf.constant(np.asarray(states[start:start + chunk], np.float32))
+        chosen = agent.actor(some_states) if actions is None else tf.constant(actions[start:start + chunk], tf.float32)
+        first = agent.critic(some_states, chosen).numpy()[:, 0].astype(np.float64)
+        q1.append(first)
+        twin_min.append(np.minimum(first, twin(some_states, chosen).numpy()[:, 0]) if twin is not None else first)
+    if not q1:
+        return np.zeros(0), np.zeros(0)
+    return np.concatenate(q1), np.concatenate(twin_min)
 
 
 def _discounted_returns(envs: list[Any], states: list[Any], forward: Any, gamma: float, horizon: int,
-                        perturb: Any = None) -> list[float]:  # fmt: skip
-    """Discounted returns of rollouts run side by side, each in its environment from its state.
+                        perturb: Any = None) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
+    """Discounted returns of rollouts run side by side, each in its environment from its state, and their first actions.
 
     One forward pass of the actor per step serves every rollout still running: probing
     tens of states costs little more than probing one.
     """
     states = np.array(states, np.float32)
     totals, running, discount = np.zeros(len(envs)), np.ones(len(envs), bool), 1.0
+    first_actions = None
     for _ in range(horizon):
         actions = forward(states)
         if perturb is not None:
             actions = perturb(actions)
+        if first_actions is None:
+            first_actions = np.array(actions, np.float32)
         for i in np.flatnonzero(running):
             state, reward, terminated, truncated, _ = envs[i].step(actions[i])
             states[i] = state
@@ -122,7 +175,7 @@ def _discounted_returns(envs: list[Any], states: list[Any], forward: Any, gamma:
         discount *= gamma
         if not running.any():
             break
-    return [float(total) for total in totals]
+    return totals, (first_actions if first_actions is not None else np.array(forward(states), np.float32))
 
 
 def _smoothing(agent: DDPGAgent, seed: int) -> Any:
@@ -139,56 +192,39 @@ def _smoothing(agent: DDPGAgent, seed: int) -> Any:
     return perturb
 
 
-def _set_pendulum_state(env: Any, observation: np.ndarray) -> None:
-    cos, sin, speed = (float(x) for x in observation)
-    env.unwrapped.state = np.array([np.arctan2(sin, cos), speed])
-
-
-# Tasks whose state can be set from an observation, so that a rollout can start at a replayed state.
-# (Box2D's bodies cannot be set from an observation: there, start states are what one can measure.)
-STATE_SETTERS = {"Pendulum-v1": _set_pendulum_state}
+# Tasks whose rollouts can start at a replayed state: their physics stepped for a whole batch of
+# observations at once (Box2D's bodies cannot be set from an observation: there, start states
+# are what one can measure).
+BATCH_ROLLOUTS = {"Pendulum-v1": pendulum_returns}
 
 
 def _check_states_can_be_set(env_id: str) -> None:
-    if env_id not in STATE_SETTERS:
-        raise ValueError(f"cannot start a rollout at a replayed state of {env_id}: only {sorted(STATE_SETTERS)}")
+    if env_id not in BATCH_ROLLOUTS:
+        raise ValueError(f"cannot start a rollout at a replayed state of {env_id}: only {sorted(BATCH_ROLLOUTS)}")
 
 
 def replayed_states_bias(agent: DDPGAgent, env_id: str, states: np.ndarray, horizon: int = 1000, *,
                          smoothed: bool = False) -> dict[str, Any]:  # fmt: skip
     """The bias at states drawn from the replay buffer, as the TD3 paper measures it.
 
-    Each rollout starts from a replayed state (set through ``STATE_SETTERS``) and runs the
-    noise-free policy; the estimate is the critic the Bellman target uses (the smaller twin
-    for TD3) and critic 1. Only for tasks whose state can be set from an observation.
-    With ``smoothed``, each state is also rolled out with TD3's target smoothing noise on
-    the actions (``smoothed_return``, ``smoothing_gap``), as in ``estimate_and_return``.
+    Each rollout starts from a replayed state and runs the noise-free policy; the paper
+    averages a thousand such states, which ``BATCH_ROLLOUTS`` steps together. The record
+    (``_record``'s keys) holds critic 1 and the smaller of the online twins, each bias with
+    its standard error over the states. With ``smoothed``, each state is also rolled out
+    with TD3's target smoothing noise on every action, and the critics are asked about the
+    perturbed first actions those rollouts took.
     """
-    import gymnasium as gym
-
     _check_states_can_be_set(env_id)
     states = np.asarray(states, np.float32)
-    q1, target_q = _critic_estimates(agent, states)
-    envs = [gym.make(env_id).unwrapped for _ in states]
+    rollout = BATCH_ROLLOUTS[env_id]
     forward = numpy_forward(agent.actor)
-
-    def returns_from_states(perturb: Any = None) -> list[float]:
-        for i, (env, start) in enumerate(zip(envs, states)):
-            env.reset(seed=i)
-            STATE_SETTERS[env_id](env, start)
-        return _discounted_returns(envs, list(states), forward, agent.gamma, horizon, perturb)
-
-    returns = returns_from_states()
-    true_return = float(np.mean(returns))
-    record = {"returns": returns, "return": true_return, "q1_estimates": q1, "estimates": target_q,
-              "q1_bias": float(np.mean(q1)) - true_return, "bias": float(np.mean(target_q)) - true_return}  # fmt: skip
+    returns, _ = rollout(states, forward, agent.gamma, horizon)
+    smoothed_rollouts = None
     if smoothed:
-        smoothed_returns = returns_from_states(_smoothing(agent, len(states)))
-        record.update(smoothed_returns=smoothed_returns, smoothed_return=float(np.mean(smoothed_returns)),
-                      smoothing_gap=true_return - float(np.mean(smoothed_returns)))  # fmt: skip
-    for env in envs:
-        env.close()
-    return record
+        smoothed_returns, first_actions = rollout(states, forward, agent.gamma, horizon,
+                                                  perturb=_smoothing(agent, len(states)))  # fmt: skip
+        smoothed_rollouts = smoothed_returns, _critic_estimates(agent, states, first_actions)[1]
+    return _record(agent, states, returns, smoothed_rollouts)
 
 
 class BiasProbe(Callback):
