@@ -13,5 +13,16 @@ def test_a_tests_phases_are_summed_and_the_slow_ones_listed_slowest_first():
     assert seconds == {"a": TEST_SECONDS + 1.0, "b": 2.0, "c": TEST_SECONDS + 5}
     lines = summary(SUITE_SECONDS + 30, seconds, workers=2)
     assert "over by 30 s" in lines[0] and "2 of 3 tests over" in lines[0]
-    assert [line.split()[-1] for line in lines[1:]] == ["c", "a"]
+    assert [line.split()[-1] for line in lines[1:3]] == ["c", "a"]
     assert "(within)" in summary(SUITE_SECONDS - 1, {"b": 2.0}, workers=1)[0]
+
+
+def test_the_report_sums_test_time_by_file_largest_first():
+    from tools.time_budget import by_file
+
+    seconds = {"tests/a.py::x": 1.0, "tests/a.py::y[1]": 2.0, "nb/b.ipynb::Cell 0": 5.0, "tests/c.py::z": 0.5}
+    assert list(by_file(seconds).items()) == [("nb/b.ipynb", (5.0, 1)), ("tests/a.py", (3.0, 2)),
+                                              ("tests/c.py", (0.5, 1))]  # fmt: skip
+    lines = summary(10.0, seconds, workers=1)
+    assert lines[-3:] == ["     5.0 s     1 tests  nb/b.ipynb", "     3.0 s     2 tests  tests/a.py",
+                          "     0.5 s     1 tests  tests/c.py"]  # fmt: skip

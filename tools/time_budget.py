@@ -16,6 +16,7 @@ from typing import Any
 
 SUITE_SECONDS = 600.0
 TEST_SECONDS = 20.0
+FILES_LISTED = 12
 
 
 def test_seconds(reports: Iterable[Any]) -> dict[str, float]:
@@ -34,7 +35,20 @@ def summary(wall_seconds: float, seconds: dict[str, float], workers: int) -> lis
              f"{sum(seconds.values()):.0f} s of test time on {workers} worker(s); "
              f"{len(over)} of {len(seconds)} tests over {TEST_SECONDS:.0f} s"]  # fmt: skip
     lines += [f"  {s:6.1f} s  {nodeid}" for s, nodeid in over]
+    files = by_file(seconds)
+    lines.append(f"test time by file, the {min(FILES_LISTED, len(files))} largest of {len(files)}:")
+    lines += [f"  {s:6.1f} s  {count:4d} tests  {path}" for path, (s, count) in list(files.items())[:FILES_LISTED]]
     return lines
+
+
+def by_file(seconds: dict[str, float]) -> dict[str, tuple[float, int]]:
+    """Test time and number of tests per file (a notebook's cells are its tests), largest first."""
+    totals: dict[str, list] = defaultdict(lambda: [0.0, 0])
+    for nodeid, s in seconds.items():
+        total = totals[nodeid.split("::")[0]]
+        total[0] += s
+        total[1] += 1
+    return {path: (s, count) for path, (s, count) in sorted(totals.items(), key=lambda item: -item[1][0])}
 
 
 class TimeBudget:
