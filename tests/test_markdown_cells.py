@@ -4,7 +4,8 @@ A results section reads best as a printed table beside a few sentences that say 
 shows; a cell that writes the table out as sentences fails here. Words are counted in the
 prose (fenced code, tables and formulas left out, a code span one word); numbers are the
 numerals of the prose outside code spans, formulas, tables and link targets ("2 000" is one
-number; "Pendulum-v1", "04b" and "1e-2" in code are none).
+number; "Pendulum-v1", "04b" and "1e-2" in code are none; the "1." of a numbered list and the
+"3." of a section's heading are labels, not numbers).
 
 The course's notebooks and solutions are held to it as a ratchet:
 ``tests/markdown_cells_pending.txt`` lists the cells still over (notebook and the cell's
@@ -31,6 +32,7 @@ TABLE_ROW = re.compile(r"^\s*\|")
 MATH = re.compile(r"(?s)\$\$.+?\$\$|\\begin\{(\w+\*?)\}.+?\\end\{\1\}|(?<![\\$])\$[^$]+?(?<!\\)\$")
 CODE_SPAN = re.compile(r"(?s)(`+).+?(?<!`)\1(?!`)")
 LINK_TARGET = re.compile(r"\]\([^)]*\)|https?://\S+")
+LABEL = re.compile(r"(?m)^(\s*(?:#+\s*)?)\d+[.)](?=\s)")  # "1. " of a numbered list, "## 3. " of a heading
 NUMBER = re.compile(
     r"(?<![\w.\-/:])[-\u2212+±]?\d{1,3}(?:[ \u202f\u2009]\d{3})+(?![\w])"  # 2 000
     r"|(?<![\w.\-/:])[-\u2212+±]?\d+(?:[.,]\d+)*%?(?![\w])"
@@ -41,7 +43,7 @@ WORD = re.compile(r"\d+[^\W\d_]\w*|[-\u2212+±]?\d+(?:[.,]\d+)*%?|[^\W\d_][\w'�
 def prose(markdown: str) -> str:
     """The cell without fenced code, table rows, formulas and link targets; code spans as one word."""
     lines = [line for line, fenced in fenced_lines(markdown) if not fenced and not TABLE_ROW.match(line)]
-    text = "\n".join(lines)
+    text = LABEL.sub(r"\1", "\n".join(lines))  # a list item's or a section's number labels, it states nothing
     text = CODE_SPAN.sub(" code ", text)
     text = MATH.sub(" ", text)
     return LINK_TARGET.sub("]", text)
@@ -99,6 +101,8 @@ def test_words_and_numbers_are_counted_in_the_prose_only():
     assert numbers == 7  # +11.5, +5.9, +10.4, 18.1, 2 000, 81%, the link's text 2015
     assert words == 26  # 18 words ("Pendulum-v1", "04b" and a code span one each), 8 numerals ("2 000" two)
     assert counts("$$\nJ = 1 + 2 + 3\n$$\n") == (0, 0)
+    # labels state nothing: a numbered list's markers and a heading's section number
+    assert counts("## 3. Runs\n\n1. train it\n2. test it 10 times\n   1) nested\n")[1] == 1  # only the 10
 
 
 def test_a_long_cell_and_a_ledger_are_over_the_limits(tmp_path):
