@@ -78,8 +78,8 @@ print("a discrete space for comparison:", gym.spaces.Discrete(4))
 #
 # Suppose the best action in some state is a torque of exactly 0.234. A
 # discretised agent can only choose among its bin centres. To see the effect
-# without any learning involved, take a made-up action value with its peak at
-# 0.234, $Q(a) = -(a - 0.234)^2$, and ask a grid of $n$ evenly spaced torques in
+# without any learning involved, take a made-up action value with its peak there,
+# $Q(a) = -(a - 0.234)^2$, and ask a grid of $n$ evenly spaced torques in
 # [-2, 2] for its best action.
 
 # %%
@@ -110,8 +110,8 @@ ax.legend(fontsize=8)
 plt.show()
 
 # %% [markdown]
-# With 11 bins the nearest torque is 0.4, off by 0.166; even 101 bins leave an
-# error of 0.006. Finer bins fix the precision, but every extra bin is one more
+# With 11 bins the best grid action is off by 0.166, and even 101 bins leave an
+# error of 0.006 (the table above). Finer bins fix the precision, but every extra bin is one more
 # action to evaluate in every state, and in Q-learning one more output to learn.
 
 # %% [markdown]
@@ -145,11 +145,11 @@ for joints in range(1, 8):
 # state, notebook 02 builds it), picking the best action by search means scoring every
 # grid point.
 # Below, the course's `Critic` (the tutorial's 400-300 network) scores every action
-# of a grid with 7 bins per joint for one state, for 1 to `max_joints` joints, and
+# of a grid with 7 bins per joint for one state, for one joint up to `max_joints`, and
 # we record the time of that argmax. Beside it, the memory such a search needs at
 # least, computed from the array sizes (not measured): the grid of actions, and per
-# action the 300 activations of the critic's second layer, where the action enters
-# (notebook 02), and its Q-value. The first layer's 400 activations depend only on the
+# action the 300 activations of the critic's second layer, where the action enters,
+# and its Q-value. The first layer's activations depend only on the
 # state, so one copy would serve every action; the code below repeats the state per
 # action and computes them per action anyway, so it uses more than that. For
 # comparison, the actor answers the same question, "which action?", with a single
@@ -206,8 +206,8 @@ fig.tight_layout()
 plt.show()
 
 # %% [markdown]
-# Each extra joint multiplies the number of actions by the 7 bins, and so the computed
-# memory by 7 exactly. The time grows by less while the fixed cost of a call dominates,
+# Each extra joint multiplies the number of actions by the number of bins, and so the computed
+# memory by exactly that factor. The time grows by less while the fixed cost of a call dominates,
 # and by about the number of bins or more once the arithmetic does. The factor of each
 # step, and the last one continued for one more joint:
 
@@ -220,11 +220,11 @@ print(f"extrapolated to {rows[-1][0] + 1} joints ({bins ** (rows[-1][0] + 1):,} 
       f"~{rows[-1][2] * growth_time * 1e3:.0f} ms and ~{rows[-1][3] * growth_mem / 1e3:.1f} GB per state")  # fmt: skip
 
 # %% [markdown]
-# In this run (full mode, alone on a 2-core AMD EPYC; timings vary from run to run, so read
-# them as orders of magnitude) the rows printed above show two regimes. For one to three joints the
+# In this run (full mode, alone on a 2-core AMD EPYC; timings vary from run to run) the rows
+# printed above show two regimes. For one to three joints the
 # fixed cost of calling the network dominates and the argmax takes a few milliseconds; from
-# four joints on, each joint multiplies the time by more and more, up to 526.81 ms with 6
-# joints (117,649 actions, and at least 144.47 MB for a single state). The actor's one forward
+# four joints on, each joint multiplies the time by more and more, up to 526.81 ms and at
+# least 144.47 MB for a single state with 6 joints (the last row). The actor's one forward
 # pass stays under a millisecond throughout. One more joint would cost seconds and about a
 # gigabyte per state, and Q-learning needs such a maximum at every step *and* for every sample
 # of every minibatch (the `max` over next actions in its Bellman target).

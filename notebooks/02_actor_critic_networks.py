@@ -103,8 +103,8 @@ for name, model in (("Actor", actor), ("Critic", critic)):
 
 # %% [markdown]
 # A forward pass on a batch of five Pendulum states: the actor returns one torque
-# per state, inside [-2, 2]; the critic returns one value per state-action pair.
-# Both keep the batch axis, `(5, 1)`.
+# per state, inside the allowed range (checked below); the critic returns one value
+# per state-action pair. Both keep the batch axis, `(5, 1)`.
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -119,21 +119,21 @@ print("actions inside [-2, 2]:", bool(np.all(np.abs(actions.numpy()) <= 2.0)))
 #
 # The actor's last layer uses `tanh`, which lands in (-1, 1). The tutorial then
 # multiplies by `action_high`. That is right for Pendulum, whose torque range
-# [-2, 2] is symmetric around zero, but an action in [0, 1] (a fan speed, a
-# throttle) or per-dimension bounds such as $\text{low} = [0, -1]$, $\text{high} = [1, 3]$ are not
-# of the form $[-\text{high}, \text{high}]$.
+# [-2, 2] is symmetric around zero, but not for an action that only goes one way (a
+# fan speed, a throttle), nor for per-dimension bounds such as $\text{low} = [0, -1]$,
+# $\text{high} = [1, 3]$: neither is of the form $[-\text{high}, \text{high}]$.
 #
-# The course's `Actor(action_dim, action_high, action_low=None)` maps (-1, 1)
-# *affinely* onto $[\text{low}, \text{high}]$, per dimension:
+# The course's `Actor(action_dim, action_high, action_low=None)` maps the `tanh`
+# output *affinely* onto $[\text{low}, \text{high}]$, per dimension:
 #
 # $$\text{action} = \frac{\text{high} + \text{low}}{2} + \frac{\text{high} - \text{low}}{2} \tanh(z)$$
 #
 # With $\text{low} = -\text{high}$ that is exactly the tutorial's $\tanh(z) \cdot \text{high}$.
 #
 # To see the mapping of the real class, we build an actor with no hidden layer and
-# a one-number input, and set its output layer to the identity (weight 1, bias 0).
-# Then its input *is* the pre-activation $z$, and its output is the action the
-# course's scaling gives for that $z$.
+# a one-number input, and set its output layer to the identity. Then its input *is*
+# the pre-activation $z$, and its output is the action the course's scaling gives
+# for that $z$.
 
 # %%
 def probe_actor(action_high, action_low=None):
@@ -168,10 +168,11 @@ plt.show()
 
 # %% [markdown]
 # On Pendulum the two curves are one and the same. On the asymmetric box the
-# tutorial's curve is centred on zero in both dimensions: for [0, 1] it spans
-# [-1, 1], so half of its output range is not an allowed action, and for [-1, 3] it spans
-# [-3, 3], reaching below -1 and never above 3. The affine map covers each range
-# exactly, and $z = 0$ lands in the middle of it. The numbers at the ends:
+# tutorial's curve is centred on zero in both dimensions: in the middle panel it
+# spans [-1, 1], so half of its output range is not an allowed action; in the
+# right-hand panel it spans [-3, 3], and the third of it below the lower bound is not
+# allowed either. The affine map covers each range exactly, and $z = 0$ lands in the
+# middle of it. The values at the ends:
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -183,11 +184,11 @@ print("  Pendulum, both         :", np.round(probe_actor(2.0)(ends).numpy()[:, 0
       np.round(np.tanh(ends[:, 0]) * 2.0, 3).tolist())  # fmt: skip
 
 # %% [markdown]
-# ## The tutorial's agent on an action in [0, 1]
+# ## The tutorial's agent on a one-sided action
 #
 # The same with the networks themselves. The tutorial's agent (`ReferenceAgent`, its
 # code kept in `benchmarks/tutorial_reference.py`) and the course's `DDPGAgent`, both
-# freshly initialised with seed 0 for an action in [0, 1], pick actions in 1,000
+# freshly initialised from the same seed for an action in [0, 1], pick actions in 1,000
 # random states: first the actor's raw output, then with the Gaussian exploration
 # noise (standard deviation [0.2](../ddpg_tf/agent.py), both agents' default) and each agent's own clipping, as during training.
 
@@ -206,25 +207,25 @@ for name, ag in (("tutorial", tutorial_agent), ("course", course_agent)):
 
 # %% [markdown]
 # Untrained, the tutorial's actor outputs sit near $\tanh(0) \cdot 1 = 0$, the lower
-# *edge* of the allowed range (mean 0.11 in this seed-0 run), while the course's
-# start near its middle (mean 0.55). Add the exploration noise and a third of the
-# tutorial's actions (33% here) fall outside [0, 1], down to -0.51: its
-# `get_action` clips to $[-\text{high}, \text{high}] = [-1, 1]$, which lets them through. Half of
-# the tutorial's output range, everything below 0, is not an allowed action, so the
-# more training asks for small actions, the more often it leaves the range. The
-# course's actor cannot leave [0, 1], and `DDPGAgent.get_action` clips the noisy
-# action to $[\text{low}, \text{high}]$ (the minimum of 0.00 above is that clip at work).
+# *edge* of the allowed range, while the course's start near its middle (the means
+# are printed above; one seed). Add the exploration noise and 33% of the tutorial's
+# actions fall outside the range: its `get_action` clips to
+# $[-\text{high}, \text{high}] = [-1, 1]$, which lets them through. Half of the
+# tutorial's output range is not an allowed action, so the more training asks for
+# small actions, the more often it leaves the range. The course's actor cannot leave
+# the range, and `DDPGAgent.get_action` clips the noisy action to
+# $[\text{low}, \text{high}]$ (the course's minimum of 0.00 above is that clip at work).
 #
 # The same holds for the car example of the tutorial, where `action_high` is an
 # array `[1, 1, 1]` (steering, acceleration, braking): if braking and acceleration
-# are in [0, 1], pass `action_low` too, e.g.
+# cannot be negative, pass `action_low` too, e.g.
 # `Actor(3, action_high=[1, 1, 1], action_low=[-1, 0, 0])`.
 
 # %% [markdown]
 # ## Summary
 #
-# * The actor has 122,201 parameters and the critic 122,501 on Pendulum; almost
-#   all of them sit in the 400-to-300 layer.
+# * The actor and the critic each have a little over 122,000 parameters on
+#   Pendulum (counted above); almost all of them sit in the 400-to-300 layer.
 # * The critic takes the action as an *input*, after its first layer, so it can be
 #   differentiated with respect to the action; that gradient is what trains the
 #   actor (notebook 4).

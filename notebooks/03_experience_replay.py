@@ -150,16 +150,15 @@ fig.tight_layout()
 plt.show()
 
 # %% [markdown]
-# In this run (seed 0, full mode: 2,000 transitions) consecutive states are almost
-# copies of each other: the lag-1 autocorrelation is 0.976 to 0.985 for the three
-# state components, and it decays only over tens of
-# steps, oscillating with the swing of the pendulum. In the sampled order it is
-# zero up to noise at every lag: neighbouring samples in a minibatch come from
-# unrelated moments of the trajectory.
+# In this run (full mode) consecutive states are almost copies of each other: the
+# lag-1 autocorrelation printed above is close to 1 for all three state components,
+# and it decays only over tens of steps, oscillating with the swing of the pendulum.
+# In the sampled order it is zero up to noise at every lag: neighbouring samples in
+# a minibatch come from unrelated moments of the trajectory.
 #
-# What a learner sees in one batch of 64: a window of 64 consecutive steps follows
-# one path through one episode, a sampled batch mixes all the episodes and spreads
-# over the whole visited region. Here in the (angle, angular velocity) plane:
+# What a learner sees in one batch of 64: a window of as many consecutive steps
+# follows one path through one episode, a sampled batch mixes all the episodes and
+# spreads over the whole visited region. Here in the (angle, angular velocity) plane:
 
 # %%
 # angle measured from the hanging position (Pendulum's θ = 0 is upright), so the swing stays in one piece
@@ -184,8 +183,8 @@ for label, idx in (("64 consecutive steps", window), ("sampled batch of 64 ", ro
 # Each tuple holds two small numpy arrays for the states, one for the action, a
 # Python float and a bool: five Python objects, each with its own header, for nine
 # numbers. The speed benchmark's `bytes_per_transition` measures what that costs with
-# `tracemalloc`, on real Pendulum transitions (20,000 of them in full mode), and
-# compares it with the ring buffer's array.
+# `tracemalloc`, on real Pendulum transitions, and compares it with the ring buffer's
+# array.
 
 # %%
 deque_bytes, ring_bytes = bytes_per_transition(budget(20000, 2000))
@@ -196,8 +195,8 @@ print(f"ratio: {deque_bytes / ring_bytes:.1f}x")
 
 # %% [markdown]
 # The ring buffer's 36 bytes are exact: nine float32 numbers. Its array is allocated
-# for the whole capacity up front, so a buffer of 100,000 transitions holds 3.6 MB
-# from its first `add`, full or not; the deque starts small and grows.
+# for the whole capacity up front, so at the tutorial's capacity it holds its 3.6 MB
+# from the first `add`, full or not; the deque starts small and grows.
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -207,8 +206,8 @@ print("ReplayBuffer(100000) for Pendulum:", ReplayBuffer(100000, state_dim=3, ac
 # ## Sampling speed
 #
 # Memory is not the only cost of the deque: every `sample` rebuilds five numpy arrays
-# from 64 randomly picked tuples, while the ring buffer does one gather per field. Timed here on
-# 10,000 stored Pendulum transitions (a shared 2-core CPU machine, so the numbers
+# from 64 randomly picked tuples, while the ring buffer does one gather per field.
+# Timed here on stored Pendulum transitions (on a shared CPU machine, so the numbers
 # are indicative):
 
 # %%
@@ -234,12 +233,10 @@ ring_us = microseconds_per_call(lambda: ring_buffer.sample(64))
 print(f"sample(64): deque of tuples {deque_us:.0f} µs, ring buffer {ring_us:.0f} µs ({deque_us / ring_us:.0f}x)")
 
 # %% [markdown]
-# In this run one `sample(64)` took 126 µs from the deque and 39 µs from the ring
-# buffer, 3 times as long (other jobs shared the machine, so the ratio varies from run to
-# run: a run of this notebook with the buffer's five fields in one packed array measured
-# 68 and 8 µs on another machine). Small numbers
-# either way, but the agent samples once per update, and the training loop does an update
-# after every environment step.
+# In this run the deque took 3 times as long as the ring buffer (timings printed
+# above; other jobs shared the machine, so the ratio varies from run to run). Small
+# numbers either way, but the agent samples once per update, and the training loop
+# does an update after every environment step.
 
 # %% [markdown]
 # ## Summary
@@ -247,10 +244,8 @@ print(f"sample(64): deque of tuples {deque_us:.0f} µs, ring buffer {ring_us:.0f
 # * The ring buffer writes each transition into the next row of five preallocated
 #   arrays and wraps around, overwriting the oldest transition once full.
 # * Random sampling takes the strong step-to-step correlation of a trajectory
-#   (lag-1 autocorrelation about 0.98 here) down to noise level (lag-1 0.023 or less in size),
-#   and a sampled batch spreads over the visited state space instead of one stretch of
-#   one swing.
-# * On Pendulum the tutorial's deque of tuples took 452 bytes per transition in
-#   this measurement, 12.6 times the ring buffer's 36 bytes (45 MB against 3.6 MB
-#   at the tutorial's capacity of 100,000), and its `sample(64)` took 3 times as long
-#   in this run.
+#   (lag-1 autocorrelation about 0.98 here) down to noise level, and a sampled batch
+#   spreads over the visited state space instead of one stretch of one swing.
+# * On Pendulum the tutorial's deque of tuples took 12.6 times the ring buffer's
+#   memory per transition in this measurement, and its `sample(64)` took 3 times as
+#   long in this run.

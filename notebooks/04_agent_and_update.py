@@ -211,7 +211,8 @@ assert largest < 1e-4 and np.allclose(hand_losses, package_losses, rtol=1e-3)
 # `update` samples a batch and runs `DDPGAgent.train_step` (in `ddpg_tf/agent.py`),
 # compiled with XLA: the critic's step, the actor's step, the soft update. Each step,
 # the Bellman target with its target action and target value, and the two losses are
-# methods of their own, which a subclass may override (TD3 overrides three of them).
+# methods of their own, which a subclass may override (TD3 overrides four of them, and
+# `train_step` itself).
 
 # %%
 import inspect
@@ -274,8 +275,10 @@ plt.show()
 #
 # The tutorial's code is kept, unchanged apart from one global, in
 # `benchmarks/tutorial_reference.py` (`ReferenceAgent`, `ReferenceReplayBuffer`,
-# `reference_train`). It runs eagerly, about 20 environment steps per second
-# with updates, so the runs below are kept small.
+# `reference_train`). It runs eagerly, about 10 to 20 environment steps per second
+# with updates on the 2-core machines of the
+# [speed benchmark](../benchmarks/README.md#speed-against-the-tutorials-eager-original-and-stable-baselines3),
+# so the runs below are kept small.
 #
 # ### (a) A `(batch, batch)` Bellman target
 #

@@ -24,7 +24,7 @@
 # * the agent's defaults: actor learning rate 0.001, critic 0.002, discount
 #   $\gamma = 0.99$ (`gamma`), soft-update rate $\tau = 0.005$ (`tau`), Gaussian action
 #   noise with standard deviation $\sigma = 0.2$,
-# * a progress line every 10 episodes with the average reward of the last 10 episodes.
+# * a progress line every 10 episodes with a running average of the episode rewards.
 #
 # We then compare the run with the sample output the tutorial prints, plot the learning
 # curve, and save the trained agent so that the next notebooks (testing it, looking at its
@@ -35,11 +35,11 @@
 #
 # Pendulum's reward per step is between about [-16.3](https://gymnasium.farama.org/environments/classic_control/pendulum/) (hanging down, spinning, full
 # torque: $-(\pi^2 + 8^2/10 + 2^2/1000)$) and 0 (upright, still, no torque), so
-# an episode of 200 steps scores between about -3255 ($200 \times$ [-16.27](https://gymnasium.farama.org/environments/classic_control/pendulum/)) and 0.
-# A policy that swings the pendulum up and holds it there scores anywhere between about 0
-# and -370, depending mostly on where the episode starts: notebook 06 tests the agent
-# trained here from 100 start states and finds that it loses only a few points from some starts near upright and a few hundred from starts near hanging
-# down.
+# an episode of 200 steps scores between about -3255 and 0. Even a policy that swings
+# the pendulum up and holds it there does not come near the best score from every start:
+# notebook 06 tests the agent trained here from many start states and finds that it
+# loses only a few points from some starts near upright and a few hundred from starts
+# near hanging down.
 
 # %%
 import json
@@ -87,15 +87,15 @@ print("critic parameters:", agent.critic.count_params())
 # `train` is the tutorial's loop: act with noise, step, store, one update per step. It
 # prints `Episode N, Avg Reward: ...` every 10 episodes, the mean over the last 10
 # episodes (at episode 0 that is a single episode). In Jupyter and on a terminal a
-# progress bar under those lines shows the episodes done, the same 10-episode average and
-# the steps so far (the tests' quick mode leaves it out). We time the whole run.
+# progress bar under those lines shows the episodes done, the same average and the
+# steps so far (the tests' quick mode leaves it out). We time the whole run.
 #
 # Two things are measured beside the tutorial's loop, neither of which changes the run
 # (they use their own environment and random generator; `tests/` checks that the returns
 # stay the same to the last digit):
 #
-# - an **evaluation** every 10 episodes (`eval_every=10, eval_episodes=5`): 5 episodes
-#   *without* exploration noise on a separate Pendulum, from the same 5 start states each
+# - an **evaluation** at the same rhythm (`eval_every=10, eval_episodes=5`): episodes
+#   *without* exploration noise on a separate Pendulum, from the same start states each
 #   time. The training returns are those of noisy episodes; the evaluation says what the
 #   policy itself scores, as Spinning Up's test return and Stable-Baselines3's
 #   `EvalCallback` do.
@@ -117,9 +117,8 @@ print(f"\n{len(rewards)} episodes, {steps} environment steps and about as many g
 # %% [markdown]
 # ## Comparing with the tutorial's sample output
 #
-# The tutorial reports these averages of the last 10 episodes: about **-1384** at
-# episode 0, **-1246** at 10, **-1032** at 20 and **-198** at 190. The table puts this
-# run's numbers beside them.
+# The tutorial prints four progress lines of its own run. The table puts this run's
+# progress lines at the same episodes beside them.
 
 # %%
 def last10(history, episode):
@@ -134,18 +133,17 @@ for episode, value in tutorial.items():
     print(f"{episode:>7} | {value:>8} | {ours}")
 
 # %% [markdown]
-# This run (seed 0, on this machine's CPU) starts where the tutorial's does: in the table's
-# first two rows both score what a pendulum that is not yet controlled scores. Then it pulls
-# ahead: at episode 20 its average is already -838 against the tutorial's -1032, and at
-# episode 190 it is -129 against -198. Both ends agree in kind: the agent
-# learns to swing up and hold the pendulum, and finishes in the range of a working policy.
+# This run (one seed, on this machine's CPU) starts where the tutorial's does: in the
+# table's first two rows both score what a pendulum that is not yet controlled scores.
+# Then it pulls ahead: by episode 20 its average is already well above the tutorial's,
+# and it is still ahead at episode 190. Both ends agree in kind: the agent learns to
+# swing up and hold the pendulum, and finishes in the range of a working policy.
 #
 # Do not read more into the gap than that. It is one run on each side, and the two runs do
 # not train the same thing: this agent uses per-sample Bellman targets, target networks
-# that really start as copies, and bootstraps through Pendulum's 200-step time limit,
-# where the tutorial's code does none of these (notebook 04 shows each fix). With a single
-# seed we cannot say how much of the faster rise comes from the fixes and how much from
-# luck.
+# that really start as copies, and bootstraps through Pendulum's time limit, where the
+# tutorial's code does none of these (notebook 04 shows each fix). With a single seed we
+# cannot say how much of the faster rise comes from the fixes and how much from luck.
 
 # %% [markdown]
 # ## The learning curve
@@ -165,18 +163,18 @@ display(Image(filename=figure_path))  # the saved file itself
 # the critic is still learning what the rewards mean and the actor follows a poor guide.
 # Then, within a few episodes after the twentieth, good episodes become the rule: the
 # 10-episode average first passes -300 at episode 29. From then on the agent keeps the
-# skill: from episode 50 onward the episodes average -164, and only one of those 150 is
-# below -400 (the second cell below prints these numbers).
+# skill: from episode 50 onward only one episode falls below -400 (the second cell below
+# prints these numbers).
 #
 # The spread that remains is not the policy getting worse and better. The starting angle
 # changes from episode to episode (a start near upright needs almost no work, a start
-# hanging down needs a full swing-up), and every training action still carries noise of
-# standard deviation 0.2, which never decays here. The green line shows it: the noise-free
+# hanging down needs a full swing-up), and every training action still carries the
+# exploration noise, which never decays here. The green line shows it: the noise-free
 # evaluations, always from the same few start states, reach their final level by the
-# evaluation after episode 29 and from then on stay between -180 and -163 (the cell below
-# prints each one). The policy itself hardly changes after that; the training curve's ups
-# and downs are the noise and the start states. The next notebook tests the policy from
-# many more start states.
+# evaluation after episode 29 and from then on stay in a band far narrower than the
+# training curve's spread (the cell below prints each one). The policy itself hardly
+# changes after that; the training curve's ups and downs are the noise and the start
+# states. The next notebook tests the policy from many more start states.
 
 # %%
 evaluations = rewards.evaluations
@@ -210,7 +208,7 @@ print("first episode where the 10-episode average is above -300:", first_good)
 # - the **actor loss**, $-\frac{1}{N}\sum_i Q(s_i, \mu(s_i))$: minus what the critic thinks the policy
 #   earns on the actor's batch. It goes *up* as the critic learns how costly Pendulum is
 #   and down as the policy improves, so its level says little on its own;
-# - the **mean $Q$** on 256 replayed states. On Pendulum every reward lies between about
+# - the **mean $Q$** on the replayed states. On Pendulum every reward lies between about
 #   [-16.3](https://gymnasium.farama.org/environments/classic_control/pendulum/) and 0, so a discounted value ($\gamma = 0.99$) must lie between about -1630 and 0;
 #   a good policy's values from typical states are around -100 or above (notebook 10
 #   measures them against the real returns).
@@ -256,24 +254,23 @@ print(f"replay buffer: {agent.buffer.size():,} transitions held of a capacity of
 # %% [markdown]
 # A healthy run, read from the figure and the table. The **critic loss** is small at first,
 # while every value is still close to the first rewards, grows while the policy learns to
-# swing up and the values of different states spread apart (its median peaks at 4.70 over
-# episodes 50-99), then comes down. It never settles at zero: the targets keep moving with
-# the critic. The **actor loss** rises to its peak near episode 30, while the critic learns
-# how costly the hanging-down states are, then falls as the policy holds the pendulum up.
-# **Mean $Q$** mirrors it (from -96.4 over episodes 25-49 to -24.4 over the last 50) and
-# stays far inside the possible range. It is measured on replayed states, so it
-# follows what the buffer holds as well as the policy. Nothing is ever thrown out in this
-# run (the buffer holds every transition, see the last line of the table's cell): the
-# hanging-down transitions of the first episodes stay, but the upright ones come to
-# outnumber them, so the values it averages rise.
+# swing up and the values of different states spread apart (its median peaks in the
+# table's middle block), then comes down. It never settles at zero: the targets keep
+# moving with the critic. The **actor loss** rises to its peak near episode 30, while the
+# critic learns how costly the hanging-down states are, then falls as the policy holds the
+# pendulum up. **Mean $Q$** mirrors it and stays far inside the possible range. It is
+# measured on replayed states, so it follows what the buffer holds as well as the policy.
+# Nothing is ever thrown out in this run (the buffer holds every transition, see the last
+# line of the table's cell): the hanging-down transitions of the first episodes stay, but
+# the upright ones come to outnumber them, so the values it averages rise.
 
 # %% [markdown]
 # ### A run that does not learn
 #
 # Notebook 07 removes the target networks (`tau=1`, $\tau = 1$: the "target" is the online network
 # itself, so every update moves its own target) and finds that no seed learns in 60
-# episodes. Here is the same run for seed 0, with the same diagnostics, beside the first
-# 60 episodes of the healthy run above.
+# episodes. Here is the same run for seed 0, with the same diagnostics, beside the same
+# episodes of the healthy run above.
 
 # %%
 broken_env = gym.make("Pendulum-v1")
@@ -312,17 +309,17 @@ print(f"tau = 1, {len(replayed)} replayed states: critic's mean Q {np.mean(truth
 # %% [markdown]
 # Without target networks the run fails, but not in the way "divergence" usually means.
 # Its critic loss starts in the thousands and comes down, yet stays one to three orders of
-# magnitude above the healthy run's (median 190.70, against 1.80 for the healthy run over the
-# same episodes): every update moves the target it is fitting. Its mean $Q$ does not run
-# away: it stays between -922.9 and -449.2, inside the possible range.
-# And it is roughly right about the policy it has: at its replayed states its estimate
-# is -588.8 against a true return of -518.0 from the same states, 70.8 too low. The critic
-# has learned the value of a bad policy, and the actor does not improve (the last 10
-# training episodes average -1117, against -141 for the healthy run at the same point). So
-# the signs to look for in a run of your own: a critic loss that stays orders of magnitude
-# above a healthy run's, and a mean $Q$ that settles at the level of a failing policy
-# instead of rising with the returns. A mean $Q$ that leaves the grey band (values no reward
-# sequence can produce) is the other sign, a critic that diverges.
+# magnitude above the healthy run's over the same episodes (the medians printed above
+# differ about a hundredfold): every update moves the target it is fitting. Its mean $Q$
+# does not run away: it stays inside the possible range (its lowest and highest are printed
+# above). And it is roughly right about the policy it has: at its replayed states its
+# estimate is -588.8 against a true return of -518.0 from the same states. The critic has
+# learned the value of a bad policy, and the actor does not improve (its last 10 training
+# episodes average -1117). So the signs to look for in a run of your own: a critic loss
+# that stays orders of magnitude above a healthy run's, and a mean $Q$ that settles at the
+# level of a failing policy instead of rising with the returns. A mean $Q$ that leaves the
+# grey band (values no reward sequence can produce) is the other sign, a critic that
+# diverges.
 
 # %% [markdown]
 # ## Saving the agent and the history
@@ -360,12 +357,11 @@ env.close()
 # ## What to take away
 #
 # * With the tutorial's loop and defaults, seed 0 learns Pendulum in about 30 episodes and
-#   keeps it: at episode 190 its progress line reads -129, where the tutorial reports -198.
-# * The 200 episodes (40,000 environment steps, one gradient step each) took 334 s in the
-#   run stored here, 120 steps/s, with the evaluations and the diagnostics, on a 2-core
-#   AMD EPYC with little else running (a run on another CPU gives other times and digits:
-#   README, "Which digits you will see"). The tutorial's eager code needs over half an hour
-#   for the same run on such a machine; the package compiles each update into one XLA call
-#   and keeps the replay buffer in a preallocated array.
+#   keeps it, and ends ahead of the tutorial's sample output (one run on each side).
+# * The 200 episodes took 334 s in the run stored here, with the evaluations and the
+#   diagnostics, on a 2-core AMD EPYC with little else running (a run on another CPU gives
+#   other times and digits: README, "Which digits you will see"). The tutorial's eager code
+#   needs over half an hour for the same run on such a machine; the package compiles each
+#   update into one XLA call and keeps the replay buffer in a preallocated array.
 # * The agent is saved in `run_dir() / "pendulum_agent"`, the rewards in
 #   `pendulum_rewards.json` and the figure in `ddpg_training.png`, all in the run folder.

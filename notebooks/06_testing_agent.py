@@ -24,7 +24,7 @@
 #
 # 1. loads the agent that notebook 05 trained (or trains the same one here if that file is
 #    missing, so the notebook also runs on its own),
-# 2. tests it on 10 noise-free episodes and sets the results beside the tutorial's five,
+# 2. tests it on noise-free episodes and sets the results beside the tutorial's,
 # 3. tests it from 100 more start states, to show why the same agent's test mean differs
 #    between this notebook and the README,
 # 4. renders one episode as an animation and plots the pendulum's angle and the torque
@@ -54,8 +54,8 @@ print("quick mode:", is_quick(), "| agent folder:", AGENT_PATH)
 # ## Getting the agent
 #
 # Notebook 05 saved its agent with `agent.save`; `DDPGAgent.load` rebuilds it exactly. If
-# the folder is not there, we train an agent with the same settings (seed 0, the tutorial's
-# loop and defaults, 200 episodes) and save it for the notebooks after this one.
+# the folder is not there, we train an agent with the same settings (the same seed, the
+# tutorial's loop and defaults) and save it for the notebooks after this one.
 
 # %%
 env = gym.make("Pendulum-v1")
@@ -65,7 +65,7 @@ print("transitions in its replay buffer:", agent.buffer.size())
 # %% [markdown]
 # ## Noise-free test episodes
 #
-# `test_agent` seeds episode *i* with `seed + i`, so these 10 starting states are fixed
+# `test_agent` seeds episode *i* with `seed + i`, so these starting states are fixed
 # and differ from the training run's (which used seed 0 for its first reset only).
 
 # %%
@@ -76,7 +76,7 @@ print(f"\nmean {test_rewards.mean():.1f}, median {np.median(test_rewards):.1f}, 
       f"best {test_rewards.max():.1f}, worst {test_rewards.min():.1f}")
 
 # %% [markdown]
-# The tutorial reports five test episodes: -132, -145, -129, -137 and -132 (mean -135).
+# The tutorial reports five test episodes (listed in the cell below), mean -135.
 # The plot shows both sets of results on the same axis.
 
 # %%
@@ -92,25 +92,23 @@ ax.legend()
 plt.show()
 
 # %% [markdown]
-# Seven of the ten noise-free episodes (this run: the agent of notebook 05, seed 0, test seeds
-# 100-109) score between -127.75 and -116.4, the level of the tutorial's five results (mean
-# -135). The other three score about twice as badly or worse (the three low points of the
-# plot). So the mean, -166.1, is below the tutorial's, while the median, -125.0, is a little
-# above it. The next section traces the spread to the episodes' start states.
+# Seven of the ten noise-free episodes score at the level of the tutorial's five
+# results. The other three score about twice as badly or worse (the three low points of
+# the plot). So the mean, -166.1, is below the tutorial's, while the median, -125.0, is a
+# little above it. The next section traces the spread to the episodes' start states.
 
 # %% [markdown]
 # ## One agent, many scores: the start state decides
 #
-# This same agent (seed 0, trained by notebook 05) is tested elsewhere in the project too, on
+# This same agent (trained by notebook 05) is tested elsewhere in the project too, on
 # other start states: `make train` plays five test episodes and the README's learning table
 # ten (its seed-0 row), each from environment seeds of its own (the first lines below name
 # them). On this machine's CPU `make train`, `benchmarks/learning.py` and notebook 05 train
-# seed 0 to the same policy, so the cell below, replaying those test sets, gives the README's
-# figures exactly: -99.13 and -110.76, against -166.1 here. Only the start states differ.
+# it to the same policy, so the cell below, replaying those test sets, gives the
+# README's figures exactly, both well above the mean here. Only the start states differ.
 # Pendulum starts each episode at an angle drawn uniformly from $[-\pi, \pi]$ and an angular
-# velocity from $[-1, 1]$ rad/s. To see how much the start decides, the cell also plays 100
-# more noise-free episodes (seeds 0-99) and keeps each one's start angle, start velocity and
-# return.
+# velocity from [-1, 1] rad/s. To see how much the start decides, the cell also plays 100
+# more noise-free episodes and keeps each one's start angle, start velocity and return.
 
 # %%
 def start_state(seed):
@@ -189,21 +187,21 @@ plt.show()
 # * **caught at once**: starts within about half a radian of upright, which the agent catches
 #   without a swing and loses only a few points. Not every start that close is caught: from
 #   about a quarter radian out, some land in the next level;
-# * **one swing**: most starts (64 of the 100), out to 2.17 rad on either side, at the level of
-#   the tutorial's five test results;
-# * **long swing-up**: the starts nearer hanging down, which need a longer swing-up. Between
-#   2.17 and 2.21 rad the agent switches from one swing to the longer one; no start of the
-#   100 falls in between.
+# * **one swing**: most starts, out to 2.17 rad on either side, at the level of the
+#   tutorial's five test results;
+# * **long swing-up**: the starts nearer hanging down, from 2.21 rad out, which need a
+#   longer swing-up. The agent switches from one swing to the longer one between those
+#   two angles; no start of the sweep falls in between.
 
 # %% [markdown]
 # ### Why the three small test sets differ
 #
 # They differ only in how many of their few starts fall in each level (the episode-by-episode
-# lines above the plot). This notebook's seeds drew three starts beyond 2.21 rad (the three
+# lines above the plot). This notebook's seeds drew three long swing-up starts (the three
 # low squares), so their mean is -166.1. The README's ten (diamonds) hold one such start and
 # two near upright, hence -110.76; `make train`'s five are the first five of those ten, with
-# one of the near-upright starts but not the long swing-up, hence -99.13. Over the 100 starts
-# the same agent averages -141.2 (median -125.7). A mean over 5 or 10 test episodes therefore
+# one of the near-upright starts but not the long swing-up, hence -99.13. Over the whole
+# sweep the same agent averages -141.2. A mean over a handful of test episodes therefore
 # says as much about the draw of start states as about the policy: to compare two agents,
 # test them on the same start states, and on many.
 
@@ -217,8 +215,8 @@ plt.show()
 # `render_mode="rgb_array"` and keeps the frames, the observations, the actions and the
 # rewards.
 #
-# To show a real swing-up we pick the start: among seeds 0-99 we take the first one whose
-# initial angle is within 0.3 rad of hanging straight down. Pendulum's observation is
+# To show a real swing-up we pick the start: among the sweep's seeds we take the first one
+# whose initial angle is within 0.3 rad of hanging straight down. Pendulum's observation is
 # $[\cos\theta, \sin\theta, \dot\theta]$ with $\theta = 0$ upright, so the angle is
 # $\theta = \operatorname{atan2}(\sin\theta, \cos\theta)$.
 
@@ -253,7 +251,7 @@ print("frames:", episode["frames"].shape, "| total reward:", round(float(episode
 
 # %% [markdown]
 # The GIF keeps every second frame (Pendulum steps 0.05 s, so 10 frames per second is
-# real time) at 200×200 pixels, written with imageio's Pillow plugin (no ffmpeg needed).
+# real time), written with imageio's Pillow plugin (no ffmpeg needed).
 
 # %%
 small = [np.asarray(Image.fromarray(f).resize((200, 200), Image.LANCZOS)) for f in episode["frames"][::2]]
@@ -325,29 +323,28 @@ print(f"last 50 steps: angle {angle[-50:].min():+.3f} to {angle[-50:].max():+.3f
 # %% [markdown]
 # ### What the plots show: pumping energy
 #
-# This episode starts at +2.87 rad, almost hanging down. The torque alone (at most 2 N·m)
-# cannot lift the pendulum straight up, and the agent does not try. It pushes one way, lets
-# the pendulum swing through the bottom (the angle jumps between $+\pi$ and $-\pi$ there) and
-# up the other side, and pushes the other way on the swing back, with the torque at a bound on
-# 22 of the 200 steps and chattering between its lower bound and small positive values
-# before it settles. After the second pass through the bottom the pendulum rises to
-# upright: it is within 0.1 rad after 67 steps (3.35 s). The reward shows the cost: it is
-# lowest as the pendulum passes the bottom with speed (-13.3 at the second pass), highest at
-# the tops of the swings, and averages -4.40 per step until the pendulum is up (the lines
-# printed above give each step).
+# This episode starts almost hanging down. The torque alone (at most 2 N·m) cannot lift
+# the pendulum straight up, and the agent does not try. It pushes one way, lets the
+# pendulum swing through the bottom (the angle jumps between $+\pi$ and $-\pi$ there) and
+# up the other side, and pushes the other way on the swing back, with the torque at a bound
+# on 22 steps and chattering between its lower bound and small positive values before it
+# settles. After the second pass through the bottom the pendulum rises to upright: it is
+# within 0.1 rad after 67 steps. The reward shows the cost: it is lowest as the pendulum
+# passes the bottom with speed, highest at the tops of the swings, and far below the
+# holding level until the pendulum is up (the lines printed above give the values).
 
 # %% [markdown]
 # ### What the plots show: holding
 #
-# From then on every step stays within 0.1 rad of upright. The torque
-# settles (mean $\lvert\text{torque}\rvert$ 0.18 after reaching the top, against 1.40
-# before) to a constant -0.16 over the last 50 steps, and the pendulum rests at +0.033 rad,
-# not exactly upright: at that angle gravity's pull ($15 \sin\theta$ in gymnasium's
-# dynamics) and the torque ($3 \cdot$ torque) cancel. Holding there costs -0.002 per step
-# on average, because the reward, $-(\theta^2 + 0.1\,\dot\theta^2 + 0.001\,\text{torque}^2)$
-# (checked against the episode's rewards above), charges a small angle and a small torque
-# almost nothing: nothing pushes the policy to hold at exactly 0. Notebook 08's maps show
-# the policy over every state.
+# From then on every step stays within 0.1 rad of upright. The torque settles (its mean
+# size falls to a small fraction of the swing-up's) to a constant -0.16 over the last 50
+# steps, and the pendulum rests at +0.033 rad, not exactly upright: at that angle gravity's
+# pull ($15 \sin\theta$ in gymnasium's dynamics) and the torque ($3 \cdot$ torque) cancel.
+# Holding there costs almost nothing per step (the mean is printed above), because the
+# reward, $-(\theta^2 + 0.1\,\dot\theta^2 + 0.001\,\text{torque}^2)$ (checked against the
+# episode's rewards above), charges a small angle and a small torque almost nothing:
+# nothing pushes the policy to hold exactly upright. Notebook 08's maps show the policy
+# over every state.
 
 # %%
 env.close()

@@ -140,7 +140,7 @@ print(f"half-life of the gap with tau=0.005: {np.log(0.5) / np.log(1 - 0.005):.1
 # moves a little each step. A batch of the most recent transitions therefore covers
 # a thin slice of the state space, and successive batches overlap heavily; a batch
 # drawn uniformly from a large buffer mixes many episodes. Below, 10 episodes of
-# random actions (2000 transitions), then a batch of 64 from each kind of buffer.
+# random actions, then a batch of 64 from each kind of buffer.
 
 # %%
 rng_env = gym.make("Pendulum-v1")
@@ -186,17 +186,17 @@ print(f"distinct transitions in the batch: large buffer {len(np.unique(batch_big
 
 # %% [markdown]
 # Consecutive states are almost the same (correlation 0.989 between one step's
-# angular velocity and the next). The batch from the 64-transition buffer holds
-# only 39 distinct transitions (sampling is with replacement) from one stretch of one
-# episode, and its velocities spread less (std 2.78) than the data as a whole (3.59);
-# the batch from the large buffer has 63 distinct transitions scattered over all
-# episodes (std 3.92).
+# angular velocity and the next). The batch from the small buffer holds
+# only 39 distinct transitions (sampling is with replacement), all from one stretch of one
+# episode, and its velocities spread less than the data as a whole; the batch from the
+# large buffer has 63 distinct transitions scattered over all episodes, and spreads at
+# least as widely as the data (the lines above give each spread).
 #
 # Reuse is the second effect, and a count shows something easy to miss. With one
 # update of 64 samples per environment step, a transition is sampled as many times as a
 # batch holds on average, whatever the buffer size (one batch drawn per new transition).
 # What the buffer size changes is **when**: in a buffer no larger than the batch each
-# transition gets all those uses within the next 64 steps and is then forgotten;
+# transition gets all those uses in the few steps before it is pushed out, and is then forgotten;
 # with a large buffer those uses are spread over the rest of training (a
 # transition added at step $t$ is drawn about $64 \ln(T / t)$ times by step $T$), so
 # early experience keeps informing the critic while the policy changes.
@@ -224,14 +224,14 @@ print("noise stddev at episodes 0, 10, 20, 30, 40, 50, 59:", [round(schedule[i],
 print("first episode below the tutorial's 0.2:", next(i for i, s in enumerate(schedule) if s < 0.2))
 
 # %% [markdown]
-# Within 60 episodes this schedule never reaches its floor of 0.05 (that would
-# take 76 episodes); it explores more than the baseline in episodes 0-30
-# and less afterwards.
+# Within 60 episodes this schedule never reaches its floor; it explores more than
+# the baseline for about the first half of training (until the episode printed
+# above) and less afterwards.
 
 # %% [markdown]
 # ## 5. The ablation runs
 #
-# Each variant is trained with seeds 0, 1 and 2 (the seed sets the networks'
+# Each variant is trained with three seeds (the seed sets the networks'
 # initial weights, the noise, the replay sampling and the environment's first
 # reset), for 60 episodes of 200 steps, one gradient step per environment step
 # (`update_every=1`, the tutorial's rhythm), batch 64. That is enough for
@@ -242,8 +242,8 @@ print("first episode below the tutorial's 0.2:", next(i for i, s in enumerate(sc
 # ### What each run records
 #
 # After training, each agent plays
-# 5 noise-free test episodes from the same 5 start states (test seed 10 000).
-# Every 200-step episode also records the critic's mean estimate $Q(s, \mu(s))$ on 100
+# 5 noise-free test episodes, every agent from the same start states (a fixed test seed).
+# Every episode also records the critic's mean estimate $Q(s, \mu(s))$ on 100
 # fixed probe states: Pendulum's reward per step lies between [-16.3](https://gymnasium.farama.org/environments/classic_control/pendulum/) and 0, so any true
 # discounted value lies in [-1630, 0], and an estimate outside that range is an
 # error the critic has made.
@@ -253,9 +253,10 @@ print("first episode below the tutorial's 0.2:", next(i for i, s in enumerate(sc
 #
 # The raw results go to `runs/full/07_ablations.json`; the training cell reuses that
 # file if it holds the same settings (set `FORCE_RETRAIN = True` to train again).
-# Quick mode (used by the tests) trains 1 seed for 2 short episodes and never reuses.
+# Quick mode (used by the tests) trains far shorter runs (the `budget` calls below) and
+# never reuses.
 #
-# In the full run shown here the 15 runs took 887 s in all (51-71 s each, printed
+# In the full run shown here the runs took 887 s in all (each one's time is printed
 # below) on a 2-core CPU machine that other jobs (another session's test suite and
 # notebook runs) were using at the same time, so read the times as upper bounds.
 
@@ -381,10 +382,10 @@ plt.show()
 # %% [markdown]
 # ### Final test returns
 #
-# Noise-free test episodes after the last training episode: the mean of 5 test
-# returns per seed, then the mean, lowest and highest over the seeds. The table also
+# Noise-free test episodes after the last training episode: the mean of each seed's
+# test returns, then the mean, lowest and highest over the seeds. The table also
 # gives the last 10 training episodes (with noise) and the episode at which each
-# seed's 5-episode average first went above -400 (roughly: the pendulum is being
+# seed's moving average first went above -400 (roughly: the pendulum is being
 # swung up and held, instead of hanging or spinning).
 
 # %%
@@ -422,7 +423,7 @@ plt.show()
 # %% [markdown]
 # ### What the critic believed
 #
-# The critic's mean estimate $Q(s, \mu(s))$ on the 100 probe states at the end of every
+# The critic's mean estimate $Q(s, \mu(s))$ on the probe states at the end of every
 # episode (mean and min-max over seeds, no smoothing). On the left all five variants,
 # with the range a true discounted return can take, [-1630, 0], as a grey strip; on
 # that scale the three variants that learned lie on top of each other, so the right
@@ -454,9 +455,9 @@ plt.show()
 #
 # Some failed agents have identical test returns to the decimal, across seeds and
 # across variants. A policy that always outputs the same torque would do that: from
-# the same 5 start states it produces the same 5 trajectories whatever network
-# computed it. The cell below plays the 5 test episodes with a constant torque of
-# -2 and of +2 (no network at all) and counts, for every agent, how many of its 5
+# the same start states it produces the same trajectories whatever network
+# computed it. The cell below plays the test episodes with a constant torque of
+# -2 and of +2 (no network at all) and counts, for every agent, how many of its
 # test returns match to within 0.5.
 
 # %%
@@ -485,8 +486,8 @@ for torque in (-2.0, 2.0):
 
 # %% [markdown]
 # Since the failed agents act like a constant torque, the true value of what they do
-# can be measured without their networks: start the pendulum in each of the 100 probe
-# states, hold the torque at -2 (or +2), and add up the discounted rewards
+# can be measured without their networks: start the pendulum in each of the probe
+# states, hold the torque at either bound, and add up the discounted rewards
 # ($\gamma = 0.99$) over 400 steps ($0.99^{400} \approx 2\,\%$: the rest hardly counts). The
 # critics' final probe estimates, seed by seed, go beside it.
 
@@ -517,24 +518,23 @@ for name in ("tau=1", "buffer=64"):
 # %% [markdown]
 # ## 6. What these runs show
 #
-# Measured here: 5 variants x 3 seeds, 60 episodes each, Pendulum-v1. For one seed
-# every variant starts from the same initial weights and meets the same sequence of
-# start states (Pendulum's reset draws them from the environment's own generator,
-# seeded once), so within a seed the variants differ only by the change made. That
-# is also why the baseline, no-noise and noise-decay curves rise and dip at the
+# For one seed every variant starts from the same initial weights and meets the same
+# sequence of start states (Pendulum's reset draws them from the environment's own
+# generator, seeded once), so within a seed the variants differ only by the change made.
+# That is also why the baseline, no-noise and noise-decay curves rise and dip at the
 # same episodes: a hard start state costs every variant alike.
 
 # %% [markdown]
 # ### Target networks ($\tau = 1$)
 #
-# The largest effect. No seed learned in 60 episodes: the last 10 training episodes averaged
-# -1410.5 against the baseline's -154.2, and all three seeds test at exactly -1282.6 (the
-# table above). The constant-torque check explains the identical numbers: all three agents
+# The largest effect, with the small buffer's. No seed learned, in training or in the test
+# (the table above), and all three seeds test at exactly -1282.6. The constant-torque check
+# explains the identical numbers: all three agents
 # end up applying a torque of -2 from every test start, which swings the pendulum around
 # without ever holding it up. The critic did not blow up: its probe estimate stayed inside
-# the range of possible values (left panel), and the three critics' final estimates (from
-# -696.3 to -503.6) are of the size of the true value of what these agents do, -709.0 for
-# that torque (measured above). Compare the baseline (right panel), whose estimate moves down
+# the range of possible values (left panel), and the three critics' final estimates (printed
+# above) are of the size of the true value of what these agents do, -709.0 for
+# that torque. Compare the baseline (right panel), whose estimate moves down
 # slowly over its first few dozen episodes: slow targets also mean slow propagation of value,
 # the price paid for stability. Why the actor gets stuck at the bound is not
 # measured here; a plausible account is that while targets move with every step the
@@ -545,14 +545,14 @@ for name in ("tau=1", "buffer=64"):
 # %% [markdown]
 # ### Replay (`buffer=64`)
 #
-# Also no learning in 60 episodes (test mean -1293.6). Two seeds ended at a constant torque,
-# one at -2 and one at +2; seed 2 came closest to learning: its moving average rose to the
-# band's upper edge late in training and then fell back, and most of its test episodes still
-# match constant -2. The critics' estimates sank slowly and steadily (left panel, orange) to
-# a mean of -204.1 at the end (the table's "Q probe end"). For agents that act like a
-# constant torque and score about -1300 per test episode, that is far too optimistic: the
+# Also no learning (the table above). Two seeds ended at a constant torque, one at each
+# bound; seed 2 came closest to learning: its moving average rose to the
+# band's upper edge late in training and then fell back, and most of its test episodes
+# still match the constant torque at the lower bound. The critics' estimates sank slowly
+# and steadily (left panel, orange) to a mean of -204.1 at the end (the table's "Q probe
+# end"). For agents that act like a constant torque, that is far too optimistic: the
 # true discounted value of a constant torque from the probe states, measured above, is
-# -709.0 for torque -2 (about the same for the opposite torque), about three and a half
+# -709.0 at the lower bound (about the same at the upper), about three and a half
 # times lower, and the actor was trained on that wrong critic. (Why the estimate lags so far
 # is not measured here; each critic was only ever fitted to the last 64 steps.) Each
 # transition was used about as often as with the big buffer (section 3); what was missing is
@@ -562,7 +562,7 @@ for name in ("tau=1", "buffer=64"):
 # ### No exploration noise
 #
 # This contradicts the usual claim, on this task: without any noise the agent learned as fast
-# as the baseline or slightly faster (the table's first episodes above -400) and tested at
+# as the baseline or slightly faster (the table's last column) and tested at
 # -101.9 against the baseline's -110.5. The curves overlap from about episode 20 on; with 3
 # seeds the two cannot be told apart. Plausible reasons: Pendulum starts every episode at a
 # random angle and velocity, so even a deterministic policy sees varied states; the reward is
@@ -573,17 +573,18 @@ for name in ("tau=1", "buffer=64"):
 # not tested here.
 
 # %% [markdown]
-# ### Noise decay (0.5, x0.97 per episode, floor 0.05)
+# ### Noise decay
 #
-# Test mean -102.6, last 10 training episodes -161.9: the same as the baseline and the
-# no-noise agent within the spread. Seed 0 went above -400 later than the baseline's
-# (episode 29 against 22), plausibly because of the larger noise early on; the other two
-# seeds matched the baseline. In this budget the schedule neither helped nor hurt measurably.
+# In test and in the last training episodes it does the same as the baseline and the
+# no-noise agent within the spread (the table above). Seed 0 learned later than the
+# baseline's (the table's last column: episode 29 against 22), plausibly because of the
+# larger noise early on; the other two seeds were within two episodes of the baseline's.
+# In this budget the schedule neither helped nor hurt measurably.
 
 # %% [markdown]
 # **In short**, on Pendulum-v1 in 60 episodes: the two pieces that keep the
 # critic's regression steady, slow target networks and a large replay buffer, were
 # each indispensable (every seed failed without either, by about 1200 in return);
-# the two exploration settings made no difference that 3 seeds can show. Large,
-# all-seeds effects like the first are clear with 3 seeds; differences of 10 or 20
+# the two exploration settings made no difference that three seeds can show. Large,
+# all-seeds effects like the first are clear even with so few seeds; differences of 10 or 20
 # in return between the learning variants are not.

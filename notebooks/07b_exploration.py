@@ -110,22 +110,22 @@ for name, path in paths.items():
 # Gaussian noise forgets itself at every step: its correlation with the step before is
 # about 0, it never stays on one side of zero for more than a few steps, and averaged over
 # a stretch of steps it nearly cancels. The OU process carries each value into the next (correlation
-# 0.99): here it stayed on one side of zero for 340 steps in a row, and its 50-step mean
-# reached 0.70, five times the Gaussian's.
+# 0.99): here it stayed on one side of zero for 340 steps in a row, and its strongest mean
+# push over a stretch was five times the Gaussian's (the lines above).
 #
 # Its std of 0.37 is this one path's spread about its own mean, and says little about the
 # size of the process. The OU value remembers its past for about $1/(\theta\,\Delta t) = 667$
 # steps (with the package's $\theta = 0.15$ and $\Delta t = 0.01$), longer than these paths,
 # so one path drifts through only a part of the range the process covers over many
 # paths. The size that matters for exploration is the noise's root mean square about zero,
-# averaged over paths; the recursion below gives it: 0.669 over 600 steps after a reset, well
-# above this path's 0.37, and more over a whole MountainCar episode.
+# averaged over paths; the recursion below gives it: 0.669 over the same steps after a
+# reset, well above this path's std, and more over a whole MountainCar episode.
 #
 # At the same $\sigma$ the two kinds of noise are therefore not the same size, which
 # matters for any comparison of the two. After a reset the OU value's variance grows from
 # $v_0 = 0$ by $v_{t+1} = (1 - \theta \Delta t)^2 v_t + \sigma^2 \Delta t$; its root mean square
-# averaged over a whole 999-step MountainCar episode, and checked against the package's
-# own process on 200 episodes:
+# averaged over a whole MountainCar episode, and checked against the package's
+# own process on sampled episodes:
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -153,10 +153,10 @@ print(f"Gaussian noise, sigma 0.5: RMS 0.5 at every step; the control in section
 # ## 2. How far the car gets while it explores
 #
 # Before any learning the actor's own action is close to 0, so what the car does is
-# almost all noise. For each kind of exploration: 3 untrained agents (seeds 0-2), 3
+# almost all noise. For each kind of exploration: 3 untrained agents, 3
 # episodes each (999 steps unless the car reaches the flag at position [0.45](https://gymnasium.farama.org/environments/classic_control/mountain_car_continuous/)): the
-# highest position reached on the right, the span of positions visited (the track runs from
-# [-1.2](https://gymnasium.farama.org/environments/classic_control/mountain_car_continuous/) to 0.6, the valley's bottom is near [-0.52](https://gymnasium.farama.org/environments/classic_control/mountain_car_continuous/)), and how many episodes
+# highest position reached on the right, the span of positions visited (the valley's bottom
+# is near [-0.52](https://gymnasium.farama.org/environments/classic_control/mountain_car_continuous/)), and how many episodes
 # reached the flag.
 # "uniform random" is what the warm-up steps do.
 
@@ -193,8 +193,8 @@ for kind in ("none", "Gaussian", "OU", "uniform random"):
 
 # %% [markdown]
 # Without noise the car barely leaves the bottom of the valley (its positions span 0.12);
-# Gaussian noise rocks it a little (0.50); OU noise and uniformly random actions take it
-# furthest (spans 0.83 and 0.91, highest positions -0.10 and -0.05). None of the 36
+# Gaussian noise rocks it a little; OU noise and uniformly random actions take it
+# furthest, about halfway from the bottom to the flag (the table above). None of the
 # untrained episodes reached the flag: exploration alone does not solve the task, it only
 # decides whether the replay buffer ever holds a transition near the flag for the critic
 # to learn from.
@@ -203,7 +203,7 @@ for kind in ("none", "Gaussian", "OU", "uniform random"):
 # ## 3. The learning runs
 #
 # Every combination of exploration noise (none, Gaussian, OU) and warm-up (none, or 10
-# episodes' worth of uniform random actions) on both tasks, 3 seeds each: 36 runs. The
+# episodes' worth of uniform random actions) on both tasks, 3 seeds each. The
 # noise scale is each task's usual one: the tutorial's 0.2 on Pendulum (torque range
 # $[-2, 2]$), 0.5 on the mountain car (the setting `benchmarks/environments.py` uses; action
 # range $[-1, 1]$). Everything else is the tutorial's default. Each run trains with 50
@@ -212,7 +212,7 @@ for kind in ("none", "Gaussian", "OU", "uniform random"):
 # episodes from start states it never saw (`ddpg_tf.analysis.evaluation.train_and_test`).
 #
 # On the mountain car a control joins them: Gaussian noise as large as OU's over an
-# episode (`sigma` = `OU_RMS`, above), with and without warm-up, 3 seeds: 6 more runs. If OU
+# episode (`sigma` = `OU_RMS`, above), with and without warm-up, on the same seeds. If OU
 # wins there only because it is larger, this Gaussian should do as well; if it wins
 # because its pushes last, it should not.
 
@@ -327,16 +327,16 @@ for task in TASKS:
 # three runs of a seed fill the same replay buffer and make the same updates until the
 # warm-up ends. On the mountain car the flat lines at 0 are Gaussian noise, the control
 # (red, dashed, on top) and, with warm-up, no noise, all on top of one another; without
-# warm-up no noise's flat line at about -33 is the mean of one seed at -99.9 and two at 0.
-# Only OU's band ever leaves 0, and its mean wanders because its seeds reach the flag at
+# warm-up no noise's lower flat line is the mean of one seed at -99.9 and two standing still.
+# Only OU's band ever rises above 0, and its mean wanders because its seeds reach the flag at
 # different times or not at all.
 
 # %% [markdown]
 # ## 5. Final test returns
 #
-# 10 noise-free episodes per seed after training, from start states no run trained on;
-# the seeds' mean ± the population standard deviation of their means (± below means the
-# same), each seed's mean, and the training time per run.
+# The noise-free test episodes of each seed after training, from start states no run
+# trained on; the seeds' mean ± the population standard deviation of their means (± below
+# means the same), each seed's mean, and the training time per run.
 
 # %%
 for task in TASKS:
@@ -351,7 +351,7 @@ for task in TASKS:
                   f"{per_seed:21s} | {np.mean([r['seconds'] for r in chosen]):.0f}")
 
 # %% [markdown]
-# The comparisons section 6 draws, computed from the same runs: what the warm-up changed for
+# The comparisons drawn below, computed from the same runs: what the warm-up changed for
 # each (noise, seed) pair; where each run's evaluations stood just after the warm-up; on the
 # mountain car, when each run first evaluated at the flag and how often it fell back; and
 # the three OU runs without warm-up beside the README's MountainCar benchmark
@@ -406,7 +406,7 @@ if "no warm-up" in WARMUPS:
 # %% [markdown]
 # ## 6. What the runs show
 #
-# From the 42 runs above (3 seeds each, one run at a time, alone on the 2-core AMD EPYC; the
+# From the runs above (one run at a time, alone on an AMD EPYC; the
 # tables above give each run's training time), the two tasks give opposite answers.
 
 # %% [markdown]
@@ -420,23 +420,23 @@ if "no warm-up" in WARMUPS:
 # **Not because OU's noise is larger.** Over an episode OU at $\sigma = 0.5$ has an RMS of
 # 0.755 (section 1), half as large again as the Gaussian's 0.5. The control, Gaussian noise
 # with $\sigma = 0.76$, is as large as OU, and its six runs stand still too.
-# What OU has and the Gaussian lacks is persistence: section 1's 340 steps on one side of
+# What OU has and the Gaussian lacks is persistence: hundreds of steps on one side of
 # zero, a push held long enough to rock the car up the slopes, where pushes that change
 # direction every step cancel out.
 #
 # **Without noise the car never reached the flag** either. Without warm-up one seed pushes
-# at full force all episode (-99.9); the other five runs stand still.
+# at full force all episode; the other five runs stand still.
 
 # %% [markdown]
 # ### OU is unreliable here, and the warm-up did not steady it
 #
-# Without warm-up seed 1 first evaluated at the flag at 10 113 steps and mostly stayed
-# there, seed 0 got there only late in training, and seed 2 never: it tests at -99.9, the
-# cost of pushing at full force for all 999 steps without arriving. With 10 000 steps of
-# random warm-up only seed 1 got there, at 23 000 steps (the lines printed above give each
-# seed's first arrival and how often it fell back). One seed of three against two of three
-# is what three seeds cannot tell apart: these runs cannot say whether warm-up helps OU on
-# this task.
+# Without warm-up one seed reached the flag early, at 10 113 steps, and mostly stayed
+# there, another got there only late in training, and seed 2 never: it tests at -99.9, the
+# cost of pushing at full force for a whole episode without arriving. With the random
+# warm-up only one seed got there, about halfway through training (the lines printed above give
+# each seed's first arrival and how often it fell back). One seed of three against two of
+# three is what three seeds cannot tell apart: these runs cannot say whether warm-up helps
+# OU on this task.
 #
 # **The same seeds on another CPU.** OU without warm-up is the README's MountainCar
 # benchmark, same settings and seeds, which was run on an Intel machine: there seed 2 fails
@@ -450,12 +450,12 @@ if "no warm-up" in WARMUPS:
 #
 # All six settings end within the seeds' spread (the table above; ± is the population
 # standard deviation of the seeds' means). OU noise cost nothing measurable here
-# (-132.5 ± 4.3 against Gaussian's -132.4 ± 14.5), nor did it help: Pendulum's reward is dense, every
+# (-132.5 against Gaussian's -132.4), nor did it help: Pendulum's reward is dense, every
 # state says how far from upright the pendulum is, and even the actor's own changing
 # actions explore enough (notebook 07 found the same without noise). The warm-up's effect
 # is the most consistent one: it raised the test return on 8 of the 9 (noise, seed) pairs,
-# and at the end of its 2 000 steps the agents already evaluated at -462.3 to -369.3, where
-# eight of the nine runs without it were far lower (the lines printed above). With three
+# and at its end the agents already evaluated far above eight of the nine runs without
+# it (the lines printed above). With three
 # seeds per setting, and spreads as large as the differences, that is a tendency, not a
 # finding.
 

@@ -18,7 +18,7 @@
 # The tutorial this course follows builds its networks with Keras' defaults and trains
 # the critic on the Bellman error alone. (keras-io's DDPG example, a different code, does
 # draw its actor's last kernel from $\mathcal{U}(-3 \cdot 10^{-3}, 3 \cdot 10^{-3})$; the
-# [README](../README.md#coming-from-keras-ios-ddpg-example) sets the two side by side.) The DDPG paper (Lillicrap et al. 2015, section 7) did two more
+# [README](../README.md#coming-from-keras-ios-ddpg-example) sets the two side by side.) The DDPG paper (Lillicrap et al. 2015) did two more
 # things, and a third that has since gone out of use:
 #
 # - **Small output layers.** The last layer of the actor and of the critic starts with
@@ -58,7 +58,7 @@
 # | exploration noise | Ornstein-Uhlenbeck, $\theta$ = [0.15](https://arxiv.org/abs/1509.02971), $\sigma$ = [0.2](https://arxiv.org/abs/1509.02971) | Gaussian, std [0.2](../ddpg_tf/hyperparameters.py) |
 # | where the critic takes the action | its second hidden layer | the same |
 #
-# (The same in both: 400 and 300 hidden units, minibatches of 64, the discount $\gamma$.) Notebook 07b
+# (The same in both: the hidden layers' sizes, the minibatch size, the discount $\gamma$.) Notebook 07b
 # compares the exploration noises.
 #
 # The tutorial's defaults stay the package's defaults. This notebook measures what each
@@ -82,9 +82,9 @@ print("quick mode" if is_quick() else "full mode", "- artifacts in", run_dir())
 # %% [markdown]
 # ## 1. What the initialisation changes before any training
 #
-# 1000 random Pendulum states through an untrained actor and critic (seed 0), with
+# 1000 random Pendulum states through an untrained actor and critic, with
 # Keras' default output layer and with the paper's. The actor's output passes through
-# `tanh` and is scaled to the torque range [-2, 2]. The last line is the size of the
+# `tanh` and is scaled to Pendulum's torque range. The last line is the size of the
 # weight-decay penalty that would be added to this critic's loss.
 
 # %%
@@ -105,12 +105,12 @@ print(f"weight decay's penalty on the untrained critic, 0.01 * sum(w**2) over it
 # ## 2. The runs
 #
 # Three settings (the default, the paper's output layers alone, the paper's weight decay
-# alone) on two tasks, 5 seeds each: 30 runs of 20 000 environment steps, with 50 gradient
+# alone) on two tasks, 5 seeds each, 20 000 environment steps per run, with 50 gradient
 # steps every 50 environment steps, noise-free evaluation episodes during training and
-# 10 noise-free test episodes at the end (`ddpg_tf.analysis.evaluation.train_and_test`).
+# noise-free test episodes at the end (`ddpg_tf.analysis.evaluation.train_and_test`).
 # Pendulum-v1 uses the tutorial's settings; Reacher-v5 (a MuJoCo two-joint arm, 50-step
-# episodes, notebook 09) uses those of `benchmarks/environments.py` (noise 0.1, 5 000
-# random warm-up steps) at a smaller budget than its 50 000 steps.
+# episodes, notebook 09) uses those of `benchmarks/environments.py` (its noise scale and
+# random warm-up steps, in the cell below) at a smaller budget than the benchmark's.
 
 # %%
 TASKS = {
@@ -186,7 +186,7 @@ for task in TASKS:
 # %% [markdown]
 # ## 4. Seed 4 up close
 #
-# Pendulum's seed 4 is the one that fails. Its first evaluations, under each setting, and
+# On Pendulum this is the seed that fails. Its first evaluations, under each setting, and
 # how many different evaluation means its run had:
 
 # %%
@@ -200,15 +200,14 @@ for variant in VARIANTS:
           f"evaluations")  # fmt: skip
 
 # %% [markdown]
-# At its first evaluation, after 2 000 steps, seed 4 scored the same five returns under all
-# three settings (their mean is the flat purple line of the Pendulum panels, at about -1460);
-# under the default it never scored anything else (1 distinct mean in 10 evaluations),
-# while under the paper's output layers and under weight decay it later moved (9 and 5
-# distinct means). Identical returns from different networks mean identical actions.
-# Training seed 4 (and seed 0 beside it) again for those first 2 000 steps, with the same
-# settings as the runs above, shows what the actor does then on 500 Pendulum states (angles
-# and speeds drawn uniformly): the spread of its torques, and the share of states where it
-# pushes to the bound of $\pm 2$.
+# At its first evaluation seed 4 scored the same five returns under all three settings
+# (their mean is the flat purple line of the Pendulum panels); under the default it never
+# scored anything else, while under the paper's output layers and under weight decay it
+# later moved (the counts of distinct means above). Identical returns from different
+# networks mean identical actions. Training seed 4 (and seed 0 beside it) again for the
+# steps before that first evaluation, with the same settings as the runs above, shows what
+# the actor does then on 500 Pendulum states (angles and speeds drawn uniformly): the spread
+# of its torques, and the share of states where it pushes to the bound of $\pm 2$.
 
 # %%
 angles = np.random.default_rng(123).uniform(-np.pi, np.pi, 500)
@@ -228,50 +227,48 @@ for variant, options in EARLY_VARIANTS.items():
 # %% [markdown]
 # ## 5. What the runs show
 #
-# These runs: 5 seeds per setting, 20 000 environment steps each, alone on a 2-core AMD
-# EPYC (the tables above give each run's training time). Five seeds are enough to see a
-# large effect and too few to rank settings that differ by less than their seed spread.
-# Below, ± is the seeds' mean ± the population std of their five test means, as in the
-# table.
+# Each run ran alone on a 2-core AMD EPYC (the tables above give each run's training
+# time). Five seeds are enough to see a large effect and too few to rank settings that
+# differ by less than their seed spread. Below, ± is the seeds' mean ± the population std
+# of their five test means, as in the table.
 #
 # **Before training**, the paper's output layers do what the paper says: the untrained
 # actor's torques stay within a few hundredths of zero and the critic's $Q$ within
-# $\pm 0.011$, where Keras' default already gives torques up to +1.29 and $Q$ up to +0.86
-# (section 1).
+# $\pm 0.011$, where Keras' default already gives torques up to +1.29 and $Q$ up to +0.86.
 
 # %% [markdown]
 # ### On Pendulum the three settings learn alike where nothing held them back
 #
-# Twelve of the fifteen runs end between -112.1 and -147.0, and the three medians lie within
+# Twelve of the fifteen runs end close together, and the three medians lie within
 # a few points of one another (the table above). The settings differ in the three failures,
-# and five seeds cannot say whether that is chance. Seed 4 never learned under the default
-# (-1348.8); with the paper's output layers it was stuck for its first few thousand steps,
+# and five seeds cannot say whether that is chance. Seed 4 never learned under the default;
+# with the paper's output layers it was stuck for its first few thousand steps,
 # then learned, so all five seeds learned. With weight decay both failing seeds stayed stuck
-# for longer; then seed 4 learned, less well, and seed 3 only half (-648.8). The means of
-# the table are dominated by these failures (the default's -376.0 ± 486.6); the medians are
-# not.
+# for longer; then seed 4 learned, less well, and seed 3 only half (each seed's return is
+# printed above). The means of the table are dominated by these failures (the default's
+# -376.0 ± 486.6); the medians are not.
 
 # %% [markdown]
 # ### Seed 4's failure is an actor pinned at the bound
 #
-# After 2 000 steps its actor gives -2.000 in every one of the 500 probe states, under the
+# After those first steps its actor gives -2.000 in every probe state, under the
 # default and under the paper's output layers alike, while seed 0's actors spread their
-# torques (section 4). Starting near zero does not stop the actor from being pushed to the
+# torques (the lines above). Starting near zero does not stop the actor from being pushed to the
 # bound in the first updates; once `tanh` is saturated its gradient is close to zero. The
 # default run never left the bound; with the paper's output layers the actor left it
-# between 4 000 and 6 000 steps, in this run. Exercise 3 meets the same failure with layer
-# normalisation.
+# a few thousand steps later, in this run (the purple line of the middle Pendulum panel).
+# Exercise 3 meets the same failure with layer normalisation.
 
 # %% [markdown]
 # ### On Reacher the weight decay hurts
 #
-# The paper's output layers change nothing measurable (-4.4 ± 0.3 against the default's
-# -4.2 ± 0.5), and **the critic's weight decay hurts on every seed**: -8.2 ± 1.0, its best
-# seed below the default's worst (the table above), with a median evaluation curve that
-# stays between about -10 and -9 throughout, where the default's climbs to about -4. A
-# reading we did not test: the penalty is the same whatever the rewards' scale (3.52 on the
-# untrained critic, above), while Reacher's rewards are small (a few points per 50-step
-# episode), so the penalty can outweigh the Bellman error it is added to and hold the
+# The paper's output layers change nothing measurable (the table above), and **the
+# critic's weight decay hurts on every seed**: its mean test return, -8.2, is nearly twice
+# as far below zero as the default's -4.2, its best seed is below the default's worst, and its median
+# evaluation curve barely rises, where the default's climbs (the figure above). A
+# reading we did not test: the penalty is the same whatever the rewards' scale (section 1
+# prints its size on the untrained critic), while Reacher's rewards are small (a few points
+# per episode), so the penalty can outweigh the Bellman error it is added to and hold the
 # critic near zero.
 
 # %% [markdown]

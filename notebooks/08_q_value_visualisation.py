@@ -111,8 +111,9 @@ fig.tight_layout()
 plt.show()
 
 # %% [markdown]
-# Each panel has its own y-axis: after training the three states differ by tens in $Q$, while
-# along one curve $Q$ changes by much less. The table gives the numbers behind the panels.
+# Each panel has its own y-axis: after training the three states differ by about a hundred
+# or more in $Q$, while along one curve $Q$ changes by much less. The table gives the
+# numbers behind the panels.
 
 # %%
 print(f"{'state':<34} {'agent':<9} {'actor a':>8} {'Q(s,a)':>8} {'argmax Q':>9} {'min Q':>8} {'max Q':>8} "
@@ -132,28 +133,29 @@ for name, state in STATES.items():
 # %% [markdown]
 # ### After training
 #
-# In the bottom row the levels tell the states apart: the actor's action is
-# worth -240.03 hanging down and still, -97.35 sideways and +1.64 upright and still, the
+# In the bottom row the levels tell the states apart: the actor's action is worth most
+# upright and still, less sideways and least hanging down and still (the table above), the
 # order of how much work (and negative reward) lies ahead. Along one curve $Q$ changes far
 # less, and the shapes differ:
 #
-# * hanging down, $Q$ is highest at -2 and falls by 7.71 to its lowest at a small positive
-#   torque, then climbs part of the way back towards +2; the actor picks that bound, the
-#   curve's maximum (a full push to start a swing);
-# * sideways, $Q$ rises with the torque to its top at +1.22, a span of only 0.37; the actor
-#   picks -0.27, which the critic values a little lower than its top (the table above). The
-#   actor follows the critic's gradient and has not reached the critic's maximum everywhere;
-# * upright, the curve is flat over almost all torques and drops only at the ends (range
-#   0.39); the actor's action sits on the flat part, at the curve's top to two decimals, so
-#   the critic barely distinguishes the torques there.
+# * hanging down, $Q$ is highest at -2 and falls to its lowest at a small positive torque,
+#   then climbs part of the way back towards +2; the actor picks that bound, the curve's
+#   maximum (a full push to start a swing);
+# * sideways, $Q$ rises gently with the torque to its top at +1.22; the actor picks -0.27,
+#   which the critic values a little lower than its top (the table above). The actor
+#   follows the critic's gradient and has not reached the critic's maximum everywhere;
+# * upright, the curve is flat over almost all torques and drops only at the ends; the
+#   actor's action sits on the flat part, at the curve's top to two decimals, so the
+#   critic barely distinguishes the torques there.
 
 # %% [markdown]
 # ### A value above what is possible
 #
 # Pendulum's rewards are never positive, so the true value
-# of every state is at most 0, yet the critic gives the upright state +1.64 (and a state on
-# the grid below +3.8). The trained critic overestimates, here by at least that much;
-# overestimation is a known weakness of DDPG's critic (TD3 was designed to reduce it).
+# of every state is at most 0, yet the critic gives the upright state +1.64 (and some
+# states on the grid below more still). The trained critic overestimates, here by at least
+# that much; overestimation is a known weakness of DDPG's critic (TD3 was designed to
+# reduce it).
 
 # %% [markdown]
 # ## Maps of the policy and its value over the state space
@@ -223,8 +225,8 @@ print("lower half (|θ| > π/2), share of states where the torque has the sign o
 
 # %% [markdown]
 # **Before training** the policy map is a smooth, almost uniform wash of small positive
-# torques (range -0.01 to 1.30) and the value map is close to 0 everywhere: the
-# untrained networks encode nothing about the pendulum.
+# torques (their range is printed above) and the value map is nearly flat: the untrained
+# networks encode nothing about the pendulum.
 #
 # **After training**, read from the plots and the numbers above:
 #
@@ -235,8 +237,8 @@ print("lower half (|θ| > π/2), share of states where the torque has the sign o
 #   For $\lvert\theta\rvert < 0.5$ the torque's correlation with $\dot\theta$ is -0.87 while
 #   with $\theta$ it is only -0.14, so close to the top the policy mainly pushes against the
 #   angular velocity. Beside the origin the boundary opens into a pale patch of small
-#   torques, where the still, upright state lies (+0.53 in the table above): there the
-#   policy changes smoothly instead of switching between the bounds, and
+#   torques, where the still, upright state lies (its torque is in the table further up):
+#   there the policy changes smoothly instead of switching between the bounds, and
 #   [notebook 06's episode](06_testing_agent.ipynb) ends in that patch, holding a small,
 #   steady torque.
 
@@ -250,11 +252,10 @@ print("lower half (|θ| > π/2), share of states where the torque has the sign o
 # * **The value map has a bright diagonal band** through the upright state, from
 #   ($\theta < 0$, $\dot\theta > 0$) to ($\theta > 0$, $\dot\theta < 0$): states moving
 #   *towards* upright are worth almost as much as being there. The darkest regions are near
-#   hanging down with little speed ($\theta = \pm\pi$, $\dot\theta \approx 0$: -240.0 when
-#   still; the grid's lowest is -269.6), the states that need the longest swing-up. The
-#   highest value on the grid is at $\theta = -0.42$, $\dot\theta = +0.80$, on the band,
-#   not exactly at upright, and that positive maximum (+3.8) is the overestimation seen in
-#   the curves.
+#   hanging down with little speed ($\theta = \pm\pi$, $\dot\theta \approx 0$), the states
+#   that need the longest swing-up (the values are printed above). The highest value on the
+#   grid is at $\theta = -0.42$, $\dot\theta = +0.80$, on the band, not exactly at upright,
+#   and that positive maximum (+3.8) is the overestimation seen in the curves.
 #
 # One agent, one seed: another run would draw its switching lines differently; the
 # pattern of braking near the top and pumping below is what to look for.

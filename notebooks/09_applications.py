@@ -28,8 +28,7 @@
 #    $[-1, 1]$ and acceleration and braking each in $[0, 1]$: bounds that are not
 #    symmetric, which the tutorial's agent cannot express.
 # 3. **Data-centre cooling**: `ddpg_tf/DataCentreCooling-v0`, the tutorial's
-#    example (temperature 75.0, power 100.0, fan speed and cooling power in $[0, 1]$)
-#    made into a real environment, where DDPG is measured against every fixed
+#    example made into a real environment, where DDPG is measured against every fixed
 #    setting on a grid.
 #
 # The two custom environments live in `ddpg_tf/envs/applications.py`; importing it registers
@@ -123,9 +122,9 @@ def plot_learning(history, baselines, title, window=10, zoom=None):
 # returns four values, with a single `done`), so it does not run under gymnasium 1.x
 # without a compatibility shim, and pybullet itself is no longer maintained.
 # Gymnasium ships MuJoCo arms instead. `Reacher-v5` is the smallest: two joints,
-# two torques in [-1, 1], and a reward of minus the fingertip's distance to the
-# target minus a small cost on the torques. Each episode is 50 steps with a new
-# random target.
+# two bounded torques (the bounds are printed below), and a reward of minus the
+# fingertip's distance to the target minus a small cost on the torques. Each episode is
+# 50 steps with a new random target.
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -167,16 +166,16 @@ plot_learning(arm_history, {"DDPG test (no noise)": arm_test.mean(), "random pol
 plt.show()
 
 # %% [markdown]
-# In this run (seed 0, 400 episodes, 110 s) the noise-free arm scores a mean return of
-# -5.22 on the ten held-out targets, against -11.12 for the zero action and -42.01 for
-# random torques. The zero action is the baseline to beat: it is not a bad score, since
+# In this run the noise-free arm scores a mean return of -5.22 on the ten held-out
+# targets, against -11.12 for the zero action; random torques score far worse (the
+# lines above). The zero action is the baseline to beat: it is not a bad score, since
 # standing still costs no torque and the target is never far away. The training curve
 # first dips (the logged averages above) while the untrained actor swings the arm hard,
 # before the critic has learnt what that costs; it jumps up at about episode 55. After that
-# the training episodes, with noise of standard deviation 0.2 on every torque, are no better
-# than doing nothing: from episode 120 on the logged averages of the last 40 stay at or
-# below the zero action's score. Only the noise-free policy beats the zero action. One
-# seed; other seeds will differ in detail.
+# the training episodes, with the exploration noise on every torque, are no better than
+# doing nothing: from episode 120 on the logged averages stay at or below the zero
+# action's score. Only the noise-free policy beats the zero action. One seed; other seeds
+# will differ in detail.
 
 # %% [markdown]
 # ## 2. A car with three controls
@@ -198,10 +197,10 @@ print("assumed low:", symmetric.action_low, " high:", symmetric.action_high)
 print("share of 1000 noisy actions below 0 (steering, acceleration, braking):", (noisy < 0).mean(axis=0))
 
 # %% [markdown]
-# Half of its exploratory accelerations (a share of 0.497) and over a third of its brakings
-# (0.36) are negative: values the car cannot take (a real controller would clip them, so the critic would learn
-# about actions that never happened). `train` refuses the mismatch rather than let
-# it pass:
+# Half of its exploratory accelerations and over a third of its brakings are negative
+# (the shares printed above): values the car cannot take (a real controller would clip
+# them, so the critic would learn about actions that never happened). `train` refuses the
+# mismatch rather than let it pass:
 
 # %%
 # NBVAL_CHECK_OUTPUT
@@ -273,15 +272,14 @@ plt.show()
 
 # %% [markdown]
 # With the right bounds the car learns to drive: this run's noise-free policy scores
-# 195.24 on average over the ten held-out roads, against 14.33 for coasting and 31.66 for
-# random controls. The hand-written lane keeper is still better, at 198.77, close to the
-# ceiling of 200. The curve first falls below zero (the car leaves the road within a few
-# steps), climbs from about episode 35, and the logged averages level off from episode 75
-# on (the lines printed above); the zoomed panel shows the training episodes, with their
-# noise, still swinging by 10 points or more until the end. This agent uses
-# $\gamma = 0.95$ and an exploration noise that shrinks from 0.2 by 2 % per episode to
-# 0.05. The table further down trains the settings that led there, the tutorial's among
-# them.
+# 195.24 on average over the ten held-out roads, far above coasting and random controls
+# (the lines above). The hand-written lane keeper is still better, at 198.77, close to
+# the ceiling. The curve first falls below zero (the car leaves the road within a few
+# steps), then climbs, and the logged averages level off from episode 75 on (the lines
+# printed above); the zoomed panel shows the training episodes, with their noise, still
+# swinging until the end. This agent uses $\gamma = 0.95$ and an exploration noise that
+# shrinks by 2 % per episode down to a floor (the settings are in the training cell). The
+# table further down trains the settings that led there, the tutorial's among them.
 
 # %% [markdown]
 # ### Where the points go
@@ -323,17 +321,17 @@ for name, policy in [("DDPG (no noise)", agent_policy(car_agent)), ("lane keeper
           f"{change[2]:6.3f} | {crashes}")  # fmt: skip
 
 # %% [markdown]
-# DDPG ends about three and a half points per episode short of the lane keeper (195.24
-# against 198.77). The largest part of the gap is effort: over 200 steps it costs DDPG 2.7
-# points against the lane keeper's 0.7 (the table above gives the costs per step, the
-# attempts table below both). Speed errors cost DDPG about three times as much as the lane
-# keeper and its lane cost adds the rest; neither car crashed. The effort comes from how
-# the controls move: DDPG's steering changes by 0.475 per step on average, on a range of 2,
-# against 0.007 for the lane keeper, and its throttle and brake move too. This agent
-# chatters. It pays little for that because
-# the reward's effort cost, $0.1 \times \operatorname{mean}(a^2)$, charges the size of the
-# controls, not their change: steering that jumps by a quarter of its range every step
-# costs little while the angles stay small, though no real steering rack would take it.
+# DDPG ends about three and a half points per episode short of the lane keeper. The
+# largest part of the gap is effort: over an episode it costs DDPG 2.7 points against the
+# lane keeper's 0.7 (the table above gives the costs per step, the attempts table below
+# both). Speed errors cost DDPG about three times as much as the lane keeper and its lane
+# cost adds the rest; neither car crashed. The effort comes from how the controls move:
+# DDPG's steering changes by 0.475 per step on average, on a range of 2, against almost
+# nothing for the lane keeper, and its throttle and brake move too. This agent chatters.
+# It pays little for that because the reward's effort cost,
+# $0.1 \times \operatorname{mean}(a^2)$, charges the size of the controls, not their
+# change: steering that jumps by a quarter of its range every step costs little while the
+# angles stay small, though no real steering rack would take it.
 
 # %% [markdown]
 # ### What was tried
@@ -385,8 +383,8 @@ print(f"{'lane keeper':30s} | {'':8s} | {'':5s} | {'':31s} | {car_results['lane 
 # %% [markdown]
 # Read down the table (one seed each, so differences of a few points say little):
 #
-# - **The tutorial's settings** learn to drive in 150 episodes but chatter the most: effort
-#   costs them 8.0 points per episode.
+# - **The tutorial's settings** learn to drive but chatter the most: effort costs them
+#   8.0 points per episode.
 # - **Twice the budget** raises the return and halves the effort, but the controls still
 #   move a lot.
 # - **A shorter horizon**, $\gamma = 0.95$, does better in 150 episodes than the tutorial's
@@ -400,10 +398,10 @@ print(f"{'lane keeper':30s} | {'':8s} | {'':5s} | {'':31s} | {car_results['lane 
 #
 # So no setting here settles the chatter for good: in this one-seed series it comes and
 # goes with the budget, and the return and the calm of the controls rank the attempts
-# differently. On these numbers $\gamma = 0.95$ with the constant noise at 150 episodes is
-# the best compromise (nearly the best return in 147 s, calm controls). What would hold is
-# in the reward: a cost on the change of the controls, which is what the cooling task
-# below adds.
+# differently. On these numbers the shorter horizon with the constant noise is the best
+# compromise (nearly the best return, calm controls, in the same training time as the
+# tutorial's settings). What would hold is in the reward: a cost on the change of the controls,
+# which is what the cooling task below adds.
 
 # %% [markdown]
 # ## 3. Data-centre cooling
@@ -483,9 +481,9 @@ figure.colorbar(image, extend="min", label=f"mean return (below {floor:.0f}: dar
 plt.show()
 
 # %% [markdown]
-# The observation mixes degrees, kilowatts and sine waves, so it is rescaled to
-# [-1, 1] as for the car. The agent is built from the wrapped environment; its
-# bounds come out as [0, 1] for both actions.
+# The observation mixes degrees, kilowatts and sine waves, so it is rescaled as for
+# the car. The agent is built from the wrapped environment; its bounds come out as
+# [0, 1] for both actions.
 
 # %%
 cooling_scaled = rescale_observations(gym.make(DATA_CENTRE_ID))
@@ -595,12 +593,12 @@ print(f"the even split saves {room.plant_power(fan, cool, 85.0) - room.plant_pow
 
 # %% [markdown]
 # Over the ten held-out episodes DDPG's mean return is -241.7, against -637.4 for the
-# best of the 121 fixed settings, and it is better on all ten. It trained for 150 episodes
-# (140 s). Its switching cost is small, 2.2 points per episode: its fan does not move at all
-# and its cooling moves little (the table above). In the traced episode above it keeps the
-# room in the comfort band 92.0% of the time, just over the band's top at the load's peaks,
-# at a mean of 123.7 kW, while the best fixed setting lets the room climb to 92.2 °F when the
-# load peaks (20.0% of steps in the band) on 103.7 kW.
+# best of the 121 fixed settings, and it is better on all ten. Its switching cost is
+# small: its fan does not move at all and its cooling moves little (the lines above). In
+# the traced episode it keeps the room in the comfort band 92.0% of the time, just over
+# the band's top at the load's peaks, while the best fixed setting, on less power, lets
+# the room climb far above the band when the load peaks (the lines printed above give
+# both).
 
 # %% [markdown]
 # ### How DDPG cools, and where it could gain
@@ -612,7 +610,7 @@ print(f"the even split saves {room.plant_power(fan, cool, 85.0) - room.plant_pow
 # cooling removes the same heat for less power. DDPG's median settings and the even split with
 # the same product (the lines printed above) both give
 # $\text{cooling} \times \text{fan} = 0.430$, and at 85 °F outside the even split needs
-# 11.1 kW less (116.2 kW against 127.3 kW). That is where a better policy would gain.
+# 11.1 kW less. That is where a better policy would gain.
 
 # %% [markdown]
 # **Why the switching cost.** Without it, nothing in the reward speaks against switching
@@ -649,9 +647,8 @@ print(f"training time without the cost: {free_seconds:.0f} s")
 # Trained without the cost, the agent switches: its settings move by 0.743 per step on
 # average, on a range of 1, against 0.009 with the cost. And the switching does not hurt
 # the room: over the ten episodes it keeps more steps in the comfort band, on less power
-# (the table above), and its return without the cost is -181.7 against
-# -239.5, about 58 points better. Charged the cost, its switching makes it the worse of
-# the two (-330.0 against -241.7). It trained in 150 s.
+# (the table above), and its return without the cost is about 58 points better. Charged
+# the cost, its switching makes it the worse of the two by far (the table's last column).
 #
 # So the switching cost buys calm settings at a price of about 29 kW on average, and
 # whether that is worth paying is the designer's decision (how much a real plant's wear
@@ -669,8 +666,8 @@ print(f"training time without the cost: {free_seconds:.0f} s")
 # ## What to take away
 #
 # - An application is a choice of environment, bounds and reward; the agent is the
-#   same `DDPGAgent` throughout. The three tasks trained in 110 s (arm), 310 s (car)
-#   and 140 s (cooling) here.
+#   same `DDPGAgent` throughout. Each of the three tasks trained in a few minutes here
+#   (the times are printed above).
 # - Give each action dimension its own range (`action_low`): the tutorial's
 #   symmetric `action_high` lets the car "brake negatively".
 # - Rescale observations that mix units (`rescale_observations`, gymnasium's
@@ -680,6 +677,6 @@ print(f"training time without the cost: {free_seconds:.0f} s")
 #   hand-tuned lane keeper, with one seed each.
 # - Read the behaviour, not just the return: chatter is invisible in a learning
 #   curve. If smooth control matters, the reward must say so, as the cooling task's
-#   switching cost does (its settings move by 0.009 per step with it, 0.743 without).
-#   The car's effort cost charges the size of its controls, not their change, and its
-#   chatter came and went with $\gamma$, the noise and the budget in the attempts above.
+#   switching cost does (with it the settings barely move, without it they switch). The
+#   car's effort cost charges the size of its controls, not their change, and its chatter came and
+#   went with $\gamma$, the noise and the budget in the attempts above.
