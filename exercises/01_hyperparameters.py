@@ -202,9 +202,9 @@ ok_task2 = check("Task 2: run_sweep", check_run_sweep)
 # ## The sweep
 #
 # Three values per hyperparameter, spread by factors of about ten around the default (tau
-# and the noise by less, since they have natural ranges), on three seeds: 27 distinct runs
-# of 40 episodes. The whole notebook took 11 minutes on a 2-core CPU here. In the quick test mode it is
-# one episode on one seed, two values each.
+# and the noise by less, since they have natural ranges), on three seeds: 27 distinct runs.
+# The whole notebook took about a quarter of an hour on a 2-core CPU here, beside other work.
+# In the quick test mode it is one episode on one seed, two values each.
 
 # %%
 VALUES = budget(
@@ -255,8 +255,8 @@ if records is not None:
 # python -m ddpg_tf sweep --engine ray --address ray://head:10001 --param tau=0.001,0.005,0.05
 # ```
 #
-# Each trial is independent, so a cluster with *n* free cores runs *n* of them at once; a
-# sweep of 27 runs that takes 11 minutes here becomes as long as the slowest trial. Tune
+# Each trial is independent, so a cluster with *n* free cores runs *n* of them at once; the
+# sweep that takes a quarter of an hour here becomes as long as its slowest trial. Tune
 # also offers what a grid cannot: random or Bayesian search over ranges, and schedulers
 # such as ASHA that stop poor trials early, which matters once a trial is an hour, not
-# fifteen seconds.
+# half a minute.

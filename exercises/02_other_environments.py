@@ -318,10 +318,10 @@ ok_task3 = check("Task 3: train_for_steps", check_train_for_steps)
 #   steps of uniformly random actions first, so the critic starts from varied data instead
 #   of one untrained policy's crashes.
 #
-# Both keep the tutorial's networks (400, 300 units), which are the sizes rl-baselines3-zoo
-# uses for DDPG on all three; the budget is the real difference. The budgets here (50k, 60k
-# and 60k steps) are what a notebook can run in about 12-14 minutes on 2 CPU cores; the zoo's
-# published DDPG runs took 300k, 300k and 1M steps. `benchmarks/environments.py` runs the
+# Both keep the tutorial's networks, which are the sizes rl-baselines3-zoo uses for DDPG on
+# all three; the budget is the real difference. The budgets here (50k, 60k and 60k steps) are
+# what a notebook can run in under half an hour on 2 CPU cores; the zoo's published DDPG runs
+# took 300k, 300k and 1M steps. `benchmarks/environments.py` runs the
 # changed settings on 3 seeds with larger budgets (the README's table).
 
 # %%

@@ -218,9 +218,9 @@ ok_task2 = check("Task 2: run_sweep", check_run_sweep)
 # ## The sweep
 #
 # Three values per hyperparameter, spread by factors of about ten around the default (tau
-# and the noise by less, since they have natural ranges), on three seeds: 27 distinct runs
-# of 40 episodes. The whole notebook took 11 minutes on a 2-core CPU here. In the quick test mode it is
-# one episode on one seed, two values each.
+# and the noise by less, since they have natural ranges), on three seeds: 27 distinct runs.
+# The whole notebook took about a quarter of an hour on a 2-core CPU here, beside other work.
+# In the quick test mode it is one episode on one seed, two values each.
 
 # %%
 VALUES = budget(
@@ -259,8 +259,8 @@ if records is not None:
 # %% [markdown] tags=["solution"]
 # ## What this sweep measured
 #
-# Pendulum-v1, 40 episodes per run, three seeds, five noise-free test episodes each: the
-# table and the figure above, from one run on a 2-core CPU beside other work.
+# Pendulum-v1, three seeds, five noise-free test episodes each: the table and the figure
+# above, from one run.
 #
 # * **The defaults sit in a good range.** No value beat them by more than the spread between
 #   seeds: the defaults test at -126.3 ± 23.5 (the table's mean ± std over the seeds), and
@@ -282,11 +282,11 @@ if records is not None:
 #   learned on one seed of three and `tau=0.001` on none (part-way there). Both make the
 #   Bellman targets follow the data more slowly; whether they catch up with more episodes
 #   needs a longer budget, not a conclusion from this one.
-# * **Faster than the defaults cost a seed or two**: `critic_lr=0.02` lost one (-430) and
-#   `tau=0.05` two (-354 and -251).
-# * **The noise barely mattered here**: `noise_stddev` 0.05 and 0.5 lost no seed. With
-#   actions in $[-2, 2]$ even 0.5 is small, and Pendulum's reward is dense; exercise 2 shows a
-#   task where the noise decides everything.
+# * **Faster than the defaults cost a seed or two**: `critic_lr=0.02` lost one and
+#   `tau=0.05` two (the table's per-seed lists).
+# * **The noise barely mattered here**: neither the smaller nor the larger `noise_stddev`
+#   lost a seed. With actions in $[-2, 2]$ even 0.5 is small, and Pendulum's reward is dense;
+#   exercise 2 shows a task where the noise decides everything.
 #
 # What three seeds cannot say: anything about differences of a few tens of points, or
 # about how the values rank with a larger budget. What they do say: `actor_lr=0.01` is out
@@ -307,8 +307,8 @@ if records is not None:
 # python -m ddpg_tf sweep --engine ray --address ray://head:10001 --param tau=0.001,0.005,0.05
 # ```
 #
-# Each trial is independent, so a cluster with *n* free cores runs *n* of them at once; a
-# sweep of 27 runs that takes 11 minutes here becomes as long as the slowest trial. Tune
+# Each trial is independent, so a cluster with *n* free cores runs *n* of them at once; the
+# sweep that takes a quarter of an hour here becomes as long as its slowest trial. Tune
 # also offers what a grid cannot: random or Bayesian search over ranges, and schedulers
 # such as ASHA that stop poor trials early, which matters once a trial is an hour, not
-# fifteen seconds.
+# half a minute.

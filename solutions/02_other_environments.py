@@ -342,10 +342,10 @@ ok_task3 = check("Task 3: train_for_steps", check_train_for_steps)
 #   steps of uniformly random actions first, so the critic starts from varied data instead
 #   of one untrained policy's crashes.
 #
-# Both keep the tutorial's networks (400, 300 units), which are the sizes rl-baselines3-zoo
-# uses for DDPG on all three; the budget is the real difference. The budgets here (50k, 60k
-# and 60k steps) are what a notebook can run in about 12-14 minutes on 2 CPU cores; the zoo's
-# published DDPG runs took 300k, 300k and 1M steps. `benchmarks/environments.py` runs the
+# Both keep the tutorial's networks, which are the sizes rl-baselines3-zoo uses for DDPG on
+# all three; the budget is the real difference. The budgets here (50k, 60k and 60k steps) are
+# what a notebook can run in under half an hour on 2 CPU cores; the zoo's published DDPG runs
+# took 300k, 300k and 1M steps. `benchmarks/environments.py` runs the
 # changed settings on 3 seeds with larger budgets (the README's table).
 
 # %%
@@ -398,27 +398,27 @@ if results:
 # ## What the runs show
 #
 # One run per arm, all on seed 0: read the printed lines above as what happened on this seed,
-# not as what the settings do. Each run took between 190 and 280 s here, on one core, with
+# not as what the settings do. Each run's wall time is on its printed line: on one core, with
 # another training on the machine's other core.
 #
 # **MountainCar: exploration decides it.** With the tutorial's noise the agent learned to stand
 # still (test -0.0): pushing costs a little, and jiggling noise never showed it the reward at
 # the top, so doing nothing is the best it knows. With Ornstein-Uhlenbeck noise the training
-# average stayed below zero until about 35k steps, then climbed to about 90, and the noise-free
-# test scores 92.4, level with the zoo's DDPG ([93.5](https://github.com/DLR-RM/rl-baselines3-zoo/blob/master/benchmark.md),
-# after far more steps). On three seeds the benchmark's same settings gave
-# [92.0, 63.4 and -99.9](../benchmarks/README.md#across-environments-five-tasks-three-seeds-each):
-# one seed in three never finds the hilltop.
+# average stayed below zero until about 35k steps, then climbed (the figure), and the
+# noise-free test scores 92.4, level with the zoo's DDPG ([93.5](https://github.com/DLR-RM/rl-baselines3-zoo/blob/master/benchmark.md),
+# after far more steps). On three seeds the benchmark's same settings
+# [found the hilltop on two](../benchmarks/README.md#across-environments-five-tasks-three-seeds-each):
+# one seed in three never finds it.
 
 # %% [markdown] tags=["solution"]
 # ### LunarLander: the changed settings collapsed on this seed
 #
 # The defaults' lander improved steadily and tests at 239.4: on this seed, within this budget,
 # it lands. The changed settings' run fell apart the moment its random warm-up ended: the
-# training average dropped from about -200 to about -1 000 and never came back, in episodes
-# so short that the run made 657 of them (the defaults: 87) and tests at -880.4. The benchmark's
-# three seeds of the same settings, at a longer budget, gave
-# [233.2, -18.3 and 133.0](../benchmarks/README.md#across-environments-five-tasks-three-seeds-each).
+# training average dropped to about -1 000 and never came back, in episodes so short that
+# the run made more than seven times as many as the defaults (the printed lines), and it
+# tests at -880.4. The benchmark's three seeds of the same settings, at a longer budget,
+# [landed on one and scored above zero on another](../benchmarks/README.md#across-environments-five-tasks-three-seeds-each).
 # So this is one run's failure, not a verdict on the settings; why it failed is not measured
 # here (notebook 07's diagnostics, the critic's estimates and the actions' distance from their
 # bounds, are where to look). What it does show is how far one seed can mislead.
@@ -427,7 +427,7 @@ if results:
 # ### BipedalWalker: neither walks
 #
 # A walker that reaches the end of the course earns about +300. Both arms test far below zero
-# (-162.9 for the defaults, -180.3 changed): neither walks. With a longer budget the benchmark's
+# (the printed lines): neither walks. With a longer budget the benchmark's
 # three seeds give [-122.1 ± 16.5](../benchmarks/README.md#across-environments-five-tasks-three-seeds-each)
 # (mean ± sample std of the seeds' means), still far from walking; the zoo's DDPG needed a
 # million steps.

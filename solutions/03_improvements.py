@@ -411,13 +411,13 @@ for name in SPREAD_VARIANTS:
 # what happened here, not as a ranking.
 #
 # * **Plain DDPG learned on all five seeds**, its average over five episodes passing -400 by
-#   episode 12 to 23.
+#   episode 23 at the latest.
 # * **Prioritized replay matched it on four seeds and failed on seed 3** (-803.4). Pendulum's
 #   reward is dense and every transition is informative; the paper's gains were on Atari,
 #   where a few rare transitions matter most.
 # * **Parameter noise learned more slowly and less reliably**: it passed -400 only at about
-#   episode 34, on three seeds, and its seed 3 collapsed to one torque everywhere (test
-#   -1534.3). The adaptive scale starts from a guess that it has to adapt away from.
+#   episode 34, on three seeds, and its seed 3 collapsed to one torque everywhere (its
+#   printed line). The adaptive scale starts from a guess that it has to adapt away from.
 
 
 # %% [markdown] tags=["solution"]
@@ -427,15 +427,15 @@ for name in SPREAD_VARIANTS:
 #   each of its actors ends with a torque spread of 0.00, at the bound in every probe state,
 #   the same torque everywhere. In the spread plot most actors of every variant drop to a
 #   spread near zero within their first episodes; plain DDPG's all come back, layer norm's
-#   never do. With `tanh` saturated the actor's gradient is close to zero, and more budget
-#   does not help: a constant action does not listen to the critic.
+#   never do. With `tanh` saturated the actor's gradient is close to zero: a constant action
+#   barely listens to the critic, and layer norm's actors stayed constant to the end of the run.
 # * **The DDPG paper's output layers, $\mathcal{U}(-3 \cdot 10^{-3}, 3 \cdot 10^{-3})$, rescue
 #   layer norm on four seeds of five**; its seed 2 collapsed as layer norm alone does. The
-#   small initial outputs (spread 0.02 to 0.04 before training, against 0.28 to 1.32 with
+#   small initial outputs (spread at most 0.04 before training, against at least 0.28 with
 #   Keras' initialisation) make the escape possible but do not guarantee it. Alone, without
 #   layer norm, the paper's output layers learned on four seeds; on seed 4 the actor escaped
-#   the collapse only late (the purple line that jumps in the spread plot) and tested at
-#   -1260.2.
+#   the collapse only late (the purple line that jumps in the spread plot) and tested
+#   at -1260.2.
 
 
 # %% [markdown] tags=["solution"]

@@ -331,24 +331,25 @@ if ready:
 # %% [markdown] tags=["solution"]
 # ## What the run shows
 #
-# This run: the tutorial's agent, seed 0, 60 episodes, a snapshot every 10 episodes, on a
-# CPU machine beside a long training run on the same core, so the progress bar's time above
-# is longer than the run takes alone.
+# This run: the tutorial's agent, seed 0, 60 episodes, on a CPU machine beside a long
+# training run on the same core, so the progress bar's time above is longer than the run
+# takes alone.
 #
-# * **The level of $Q$ is learned first.** The snapshot at episode 0 is taken after about 140
+# * **The level of $Q$ is learned first.** The snapshot at episode 0 is taken after the
 #   gradient steps on that episode's own transitions (updates start once a batch is stored), so
-#   the critic has begun but knows little: its mean $Q$ is -11, -4 and -1 for the three states
-#   (the legend), and the whole torque range changes $Q$ by less than one. By episode 50 the
-#   means have dropped to -261 (hanging down), -147 (horizontal) and -19 (upright): the
-#   ordering of how much cost is still to come from each state, which is what $Q$ estimates.
+#   the critic has begun but knows little: its mean $Q$ is no lower than -11 for any of the
+#   three states (the legend), and the whole torque range changes $Q$ by less than one. By
+#   episode 50 the means have dropped and range from -261 (hanging down) to -19 (upright),
+#   the horizontal state in between: the ordering of how much cost is still to come from
+#   each state, which is what $Q$ estimates.
 
 
 # %% [markdown] tags=["solution"]
 # ### Across actions, Q varies little
 #
 # * **Across actions, $Q$ varies little.** At episode 50 the whole torque range changes $Q$ by
-#   14.2, 13.2 and 2.0 in the three states, against levels in the hundreds: one step's torque
-#   matters little when about $1 / (1 - \gamma) = 100$ discounted steps follow. That is why the
+#   at most 14.2 (the printed Q ranges), about a tenth of the state's level or less: one step's
+#   torque matters little when about $1 / (1 - \gamma) = 100$ discounted steps follow. That is why the
 #   plot shows each curve minus its mean: drawn at their levels, the curves look flat.
 
 
@@ -362,10 +363,11 @@ if ready:
 #   lines above) the curve is nearly level between that point and the bound, so the
 #   actor's full negative torque gives up almost nothing.
 # * **Where the curve is flattest, the two part a little.** For the upright state the curve
-#   spanned 8.2 at episode 10, rising toward the positive bound, and the actor chose +1.94. By
-#   episode 50 the span was 2.0, the $\arg\max$ of $Q$ had moved to +1.4 and the actor stayed
-#   at +1.88. The deterministic policy gradient only follows the critic's slope at the actor's
-#   own action, and a nearly flat critic gives it little to follow.
+#   rose toward the positive bound at episode 10, and the actor chose nearly full positive
+#   torque. By episode 50 the curve's span had shrunk to about a quarter of that (the printed
+#   Q ranges), the $\arg\max$ of $Q$ had moved to +1.4 and the actor stayed at +1.88. The
+#   deterministic policy gradient only follows the critic's slope at the actor's own action,
+#   and a nearly flat critic gives it little to follow.
 #
 # One seed and six snapshots: the numbers describe this run, not DDPG in general. Try
 # other states (the tutorial's plot for a state of your choice) and a denser `EVERY`.

@@ -317,9 +317,9 @@ else:
 
 # %% [markdown] tags=["solution"]
 # **In the full run above** (seed 0, 20 episodes with smoothing on, 1000 replayed
-# transitions), the smaller of the two target critics is the lower one on 62 % of the
-# samples, and the mean target drops from -71.65 to -71.96: after 20 episodes from
-# different initial weights the two critics still agree closely, so the minimum trims
+# transitions), the minimum is below the single critic's target on 62 % of the samples,
+# and the mean target drops from -71.65 to -71.96: this early in training the two critics,
+# for all their different initial weights, still agree closely, so the minimum trims
 # little here. Its effect accumulates over training, through every target built from the
-# last one: notebook 10 measures it over a whole run, where DDPG's critic ends about 23
-# above the true return of its policy and the clipped double-Q critic about 1.
+# last one: notebook 10 measures it over a whole run, where DDPG's critic ends above the
+# true return of its own policy and clipped double-Q brings that bias to about zero.
