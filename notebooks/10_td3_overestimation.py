@@ -47,7 +47,8 @@
 #
 # In `ddpg_tf` TD3 is `TD3Agent` (`ddpg_tf/algorithms/td3.py`), a `DDPGAgent` that overrides only
 # the hooks its changes touch: `target_actions` (smoothing), `target_q` (the smaller of two target
-# critics), `critic_loss` (both critics regress) and `train_step` (the delay). Each change is an option that can be switched on alone:
+# critics), `critic_loss` (both critics regress), `update_target_networks` (the second target
+# critic follows its critic) and `train_step` (the delay). Each change is an option that can be switched on alone:
 # `twin_critics=True`, `target_policy_noise=0.2` ($\tilde\sigma$, with `target_noise_clip=0.5`,
 # $c$, both as fractions of the action half-range $h$), `policy_delay=2`. With all three off the agent is
 # the tutorial's DDPG, to the last digit. `make_agent(env, **options)` picks the class from the
@@ -65,7 +66,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from ddpg_tf import DDPGAgent, make_agent, test_agent, train
-from ddpg_tf.analysis.bias import BiasProbe, estimate_and_return
+from ddpg_tf.analysis.bias import BiasProbe, estimate_and_return, replayed_states_bias
 from ddpg_tf.course import budget, is_quick
 
 print("quick mode" if is_quick() else "full mode")
@@ -103,32 +104,44 @@ print(f"bias (mean estimate - mean return): {probe['bias']:.1f}")
 # overestimation learned from anything, only a critic that has learned nothing yet; every
 # agent starts there. What matters is where the bias settles once the critic has learned,
 # and that is what the runs below follow.
-#
+
+# %% [markdown]
 # ### The paper's measurement
 #
 # Fujimoto et al. measure the bias a little differently, and three of their choices matter
 # for TD3:
 #
-# - **The critic that the target uses.** TD3's Bellman target takes the smaller of its two
-#   critics' estimates, so the estimate to compare with the truth is
-#   $\min(Q_1, Q_2)(s, \mu(s))$. `estimate_and_return` reports it as `target_estimate`
-#   (and the bias against it as `target_bias`), beside critic 1's `estimate`; for DDPG both
-#   are the one critic.
+# - **The smaller of two critics.** TD3's Bellman target takes the smaller of its two
+#   target critics' estimates, so beside critic 1's $Q_1(s, \mu(s))$ the probe reports the
+#   smaller of the two *online* critics at the *online* actor's action,
+#   $\min(Q_1, Q_2)(s, \mu(s))$ (`twin_min_estimate`, and `twin_min_bias` against the truth).
+#   That is what the agent believes of its policy now; the target asks the same question
+#   of the target networks, which trail these by $\tau$. For DDPG both are the one critic.
 # - **States from the replay buffer, not only start states.** The states the critic learns
 #   from are the ones the policy visits; a pendulum hanging at rest is only where episodes
 #   begin. `replayed_states_bias` starts a rollout at each of a batch of replayed states
-#   (Pendulum's state can be set from its observation; Box2D's cannot, so notebook 11 uses
-#   start states).
+#   (Pendulum's state can be set from its observation, and its physics steps a whole batch
+#   at once in numpy; Box2D's cannot, so notebook 11 uses start states).
+# - **Many states.** The paper averages the estimate over 1 000 replayed states. The probes
+#   during training below use 50, cheap enough to repeat every 10 episodes; at the end of
+#   each run a probe at the paper's 1 000 states gives the final bias. Each bias comes with
+#   its standard error over the states, $\mathrm{sd}_i(Q_i - G_i)/\sqrt{n}$ for estimates
+#   $Q_i$ and returns $G_i$ at $n$ states: how far another draw of as many states could
+#   move it. It says nothing about another training seed; the seeds' own spread does that.
 # - **Many rollouts.** The paper averages the true return over many episodes. Pendulum's
 #   dynamics are deterministic, so one noise-free rollout per state is exact; LunarLander's
 #   engines scatter at random, and there `rollouts=` averages several.
-#
+
+# %% [markdown]
 # One more effect is TD3's own. With **target smoothing**, the target's action is
 # $\mu'(s')$ plus clipped noise, so the critic learns the value of a *noisier* policy than
 # the one that acts. A noisier policy collects less, and part of any underestimate is
-# therefore built in. To separate it, the probe also rolls out that smoothed policy
-# (`smoothed=True`): `smoothed_return`, and `smoothing_gap` = noise-free return minus
-# smoothed return, the part of the underestimate smoothing makes by construction.
+# therefore built in. To separate it, the probe also rolls out that smoothed policy, with
+# the noise on every action including the first (`smoothed=True`): `smoothed_return`, and
+# `smoothing_gap` = noise-free return minus smoothed return, the part of the underestimate
+# smoothing makes by construction. The critics are asked about the same perturbed first
+# actions those rollouts took (`smoothed_estimates`), so `smoothed_bias` compares an
+# estimate and a return of the same actions.
 
 # %% [markdown]
 # ## 2. Six agents, three seeds each
@@ -142,7 +155,8 @@ print(f"bias (mean estimate - mean return): {probe['bias']:.1f}")
 # from 5 fixed start states and from 50 states drawn from the replay buffer (for the
 # agents with smoothing, also the smoothed policy's return, 4 rollouts per start state),
 # and `train(eval_every=10)` runs 5 noise-free evaluation episodes. At the end, 10
-# noise-free test episodes from start states the run never saw.
+# noise-free test episodes from start states the run never saw, and the final probe at
+# 1 000 replayed states.
 
 # %%
 VARIANTS = {
@@ -160,7 +174,7 @@ EPISODES = budget(100, 4)
 SETTINGS = {"episodes": EPISODES, "update_every": 50, "probe_every": budget(10, 2),
             "probe_seeds": list(range(60_000, 60_000 + budget(5, 2))), "probe_horizon": budget(1000, 50),
             "replayed": budget(50, 4), "rollouts": budget(4, 2), "eval_every": budget(10, 2),
-            "eval_episodes": budget(5, 1), "test_episodes": budget(10, 2)}
+            "eval_episodes": budget(5, 1), "test_episodes": budget(10, 2), "final_states": budget(1000, 8)}
 
 
 def run_variant(name, seed):
@@ -175,8 +189,11 @@ def run_variant(name, seed):
                     eval_every=SETTINGS["eval_every"], eval_episodes=SETTINGS["eval_episodes"], callbacks=[probe])
     seconds = time.perf_counter() - start
     tests = test_agent(agent, env, SETTINGS["test_episodes"], seed=10_000 + seed, verbose=False)
+    # the final bias at the paper's scale: states drawn from the buffer by a generator of their own
+    states = agent.buffer.uniform_sample(SETTINGS["final_states"], rng=np.random.default_rng([seed, 8])).states
+    final = replayed_states_bias(agent, "Pendulum-v1", states, SETTINGS["probe_horizon"], smoothed=smoothed)
     return {"rewards": list(history), "evaluations": history.evaluations, "probes": probe.records,
-            "test": tests, "seconds": seconds}
+            "final": final, "test": tests, "seconds": seconds}
 
 
 runs = {name: {} for name in VARIANTS}
@@ -184,17 +201,17 @@ start = time.perf_counter()
 for name in VARIANTS:
     for seed in SEEDS:
         run = runs[name][seed] = run_variant(name, seed)
-        print(f"{name:24s} seed {seed}: test mean {np.mean(run['test']):7.1f}, "
-              f"final bias (replayed states) {run['probes'][-1]['replayed']['bias']:+7.1f}, {run['seconds']:.0f} s",
-              flush=True)
+        print(f"{name:24s} seed {seed}: test mean {np.mean(run['test']):7.1f}, final bias at "
+              f"{SETTINGS['final_states']} replayed states {run['final']['twin_min_bias']:+6.1f} "
+              f"± {run['final']['twin_min_bias_se']:.1f} (se), training {run['seconds']:.0f} s", flush=True)
 print(f"all {len(VARIANTS) * len(SEEDS)} runs: {time.perf_counter() - start:.0f} s "
-      "(training, evaluations and probes together)")
+      "(training, evaluations, probes, tests and final probes together)")
 
 # %% [markdown]
 # ## 3. Estimate against truth, at replayed states
 #
-# Each panel is one agent: at 50 states drawn from its replay buffer, the estimate of the
-# critic its target uses (solid), critic 1's where there are two (dotted), and the true
+# Each panel is one agent: at 50 states drawn from its replay buffer, the smaller of the
+# online twins' estimates (solid), critic 1's where there are two (dotted), and the true
 # discounted return of the noise-free policy from the same states (dashed); for the agents
 # with smoothing, also the smoothed policy's return (dash-dot). Mean over seeds, the range
 # of the seeds shaded for the estimate and the true return.
@@ -210,8 +227,8 @@ def series(name, key, where="replayed"):
     return np.array(steps) / 1000, np.array(per_seed)
 
 
-ESTIMATE = {"replayed": "estimates", "start": "target_estimates"}  # the target's critic, one value per state
-Q1 = {"replayed": "q1_estimates", "start": "estimates"}
+ESTIMATE = {"replayed": "twin_min_estimates", "start": "twin_min_estimates"}  # min of the online twins, per state
+Q1 = {"replayed": "estimates", "start": "estimates"}  # critic 1, per state
 
 
 def mean_field(name, key, where="replayed"):
@@ -222,9 +239,9 @@ def mean_field(name, key, where="replayed"):
 
 figure, axes = plt.subplots(2, 3, figsize=(13, 7), sharey=True)
 for ax, name in zip(axes.flat, VARIANTS):
-    curves = [(ESTIMATE["replayed"], "-", "estimate (critic of the target)"), ("returns", "--", "true return")]
+    curves = [(ESTIMATE["replayed"], "-", "estimate: min(Q1, Q2)(s, μ(s)), online"), ("returns", "--", "true return")]
     if VARIANTS[name].get("twin_critics"):
-        curves.append((Q1["replayed"], ":", "critic 1's estimate"))
+        curves.append((Q1["replayed"], ":", "critic 1's estimate Q1(s, μ(s))"))
     if "smoothed_returns" in runs[name][SEEDS[0]]["probes"][0]["replayed"]:
         curves.append(("smoothed_returns", "-.", "smoothed policy's return"))
     for key, style, label in curves:
@@ -247,15 +264,15 @@ plt.show()
 # %% [markdown]
 # ## 4. The bias, all six agents on one axis
 #
-# Estimate (the target's critic) minus true return. The cumulative path from DDPG to TD3 in
-# solid lines, each change alone on DDPG dashed (clipped double-Q alone is both). The
+# Estimate (the smaller online twin) minus true return. The cumulative path from DDPG to TD3
+# in solid lines, each change alone on DDPG dashed (clipped double-Q alone is both). The
 # first panel is the whole run at replayed states. Its first probes take most of its
 # height: the first comes after 2 000 trained steps, when the critics' estimates are
 # already near the values they keep later but the policy still loses several hundred from
 # the replayed states (section 3's panels), so the gap there is the poor policy's low
 # return. The other two panels zoom in on the second half of training, at replayed states
-# and at the 5 start states. Each line is the mean of 3 seeds; the table below gives the
-# seeds' own final values at replayed states.
+# and at the 5 start states. Each thick line is the mean of the seeds, each thin line of its
+# colour one seed; the table below gives the seeds' own final values at replayed states.
 
 # %%
 COLOURS = dict(zip(VARIANTS, plt.cm.tab10.colors))
@@ -273,8 +290,10 @@ for ax, where, zoom in zip(axes, ("replayed", "replayed", "start"), (False, True
     late_values = []
     for name in VARIANTS:
         steps, values = bias(name, where)
-        ax.plot(steps, values.mean(axis=0), STYLES[name], color=COLOURS[name], label=name)
-        late_values.append(values.mean(axis=0)[steps >= steps.max() / 2])
+        ax.plot(steps, values.mean(axis=0), STYLES[name], color=COLOURS[name], linewidth=1.8, label=name)
+        for row in values:  # each seed, thin
+            ax.plot(steps, row, STYLES[name], color=COLOURS[name], linewidth=0.6, alpha=0.45)
+        late_values.append(values[:, steps >= steps.max() / 2])
     if zoom:
         ax.set_xlim(steps.max() / 2, steps.max())
         low, high = min(v.min() for v in late_values), max(v.max() for v in late_values)
@@ -286,16 +305,16 @@ for ax, where, zoom in zip(axes, ("replayed", "replayed", "start"), (False, True
                  f"{'second half, zoomed' if zoom else 'whole run'}", fontsize=10)
     ax.grid(alpha=0.3)
 axes[0].legend(fontsize=8)
-figure.suptitle(f"Critic bias during training on Pendulum-v1 (mean over {len(SEEDS)} seeds)", fontsize=11)
+figure.suptitle(f"Critic bias during training on Pendulum-v1: mean over {len(SEEDS)} seeds (thick), "
+                f"each seed (thin); 50 replayed or 5 start states per probe", fontsize=11)
 figure.tight_layout()
 plt.show()
 
 # %% [markdown]
 # The numbers behind the plot, per agent: the bias at the last probe and averaged over the
-# probes of the second half of training, at replayed states (against the target's critic,
-# and against critic 1) and at start states; each the mean over the seeds, and for the
-# final bias at replayed states the seeds' own values after it (the second-half means
-# are printed without a spread).
+# probes of the second half of training, at replayed states (the smaller online twin, and
+# critic 1) and at start states; each the mean over the seeds with the sample std over the
+# seeds, and for the last probe at replayed states the seeds' own values.
 
 # %%
 def late_mean(values, steps):
@@ -307,34 +326,78 @@ def q1_bias(name, where):
     return steps, estimates - mean_field(name, "returns", where)[1]
 
 
-print(f"{'agent':24s} | {'replayed: final':>15s} | {'2nd half':>8s} | {'critic 1, 2nd half':>18s} | "
-      f"{'start: final':>12s} | {'2nd half':>8s} | replayed final, per seed")
+def mean_sd(values):
+    """Mean over seeds ± sample std over seeds (ddof=1), as text."""
+    return f"{np.mean(values):+6.1f} ± {np.std(values, ddof=1):4.1f}" if len(values) > 1 else f"{values[0]:+6.1f} (1 seed)"
+
+
+print("bias at probes of 50 replayed / 5 start states: mean over seeds ± sample std over seeds")
+print(f"{'agent':24s} | {'replayed: last probe':>20s} | {'2nd half':>13s} | {'critic 1, 2nd half':>18s} | "
+      f"{'start: last probe':>17s} | {'2nd half':>13s} | replayed last probe, per seed")
 for name in VARIANTS:
     steps, replayed = bias(name, "replayed")
     _, start_states = bias(name, "start")
     _, first_critic = q1_bias(name, "replayed")
-    print(f"{name:24s} | {replayed[:, -1].mean():+15.1f} | {late_mean(replayed, steps).mean():+8.1f} | "
-          f"{late_mean(first_critic, steps).mean():+18.1f} | {start_states[:, -1].mean():+12.1f} | "
-          f"{late_mean(start_states, steps).mean():+8.1f} | {', '.join(f'{v:+.1f}' for v in replayed[:, -1])}")
+    print(f"{name:24s} | {mean_sd(replayed[:, -1]):>20s} | {mean_sd(late_mean(replayed, steps)):>13s} | "
+          f"{mean_sd(late_mean(first_critic, steps)):>18s} | {mean_sd(start_states[:, -1]):>17s} | "
+          f"{mean_sd(late_mean(start_states, steps)):>13s} | {', '.join(f'{v:+.1f}' for v in replayed[:, -1])}")
+
+# %% [markdown]
+# ### The final bias at the paper's scale
+#
+# After the last episode each trained agent is probed once more, at 1 000 states drawn from
+# its replay buffer as the TD3 paper does. Each point below is one seed, its bar two
+# standard errors over the states either side: the bar is what the probe's sampling of
+# states leaves open, the scatter of a colour's points what the training seed does.
+
+# %%
+figure, ax = plt.subplots(figsize=(9, 4.2))
+for position, name in enumerate(VARIANTS):
+    finals = [runs[name][seed]["final"] for seed in SEEDS]
+    offsets = np.linspace(-0.15, 0.15, len(SEEDS)) if len(SEEDS) > 1 else [0.0]
+    ax.errorbar(position + np.asarray(offsets), [f["twin_min_bias"] for f in finals],
+                yerr=[2 * f["twin_min_bias_se"] for f in finals], fmt="o", color=COLOURS[name], capsize=3)
+ax.axhline(0, color="black", linewidth=0.8)
+ax.set_xticks(range(len(VARIANTS)), [n.replace(" (TD3)", "\n(TD3)") for n in VARIANTS], fontsize=8)
+ax.set_ylabel("final bias: min(Q1, Q2)(s, μ(s)) - true return")
+ax.set_title(f"Pendulum-v1, final bias at {SETTINGS['final_states']} replayed states: "
+             "each seed, ± 2 standard errors over the states", fontsize=10)
+ax.grid(alpha=0.3, axis="y")
+figure.tight_layout()
+plt.show()
+
+# %%
+print(f"final probe: {SETTINGS['final_states']} replayed states per run; per seed the bias ± its standard error "
+      "over the states; the last column the mean over seeds ± sample std over seeds")
+for name in VARIANTS:
+    finals = [runs[name][seed]["final"] for seed in SEEDS]
+    for key, label in (("twin_min_bias", "min of twins"), ("bias", "critic 1"), ("smoothed_bias", "smoothed")):
+        if key not in finals[0] or (key == "bias" and not VARIANTS[name].get("twin_critics")):
+            continue
+        per_seed = ", ".join(f"{f[key]:+6.1f} ± {f[key + '_se']:.1f}" for f in finals)
+        print(f"{name:24s} | {label:12s} | {per_seed} | {mean_sd([f[key] for f in finals])}")
 
 # %% [markdown]
 # ## 5. How much of the underestimate smoothing builds in
 #
 # For the three agents with target smoothing: the true return of the noise-free policy,
 # the return of the smoothed policy whose value the target teaches, and their gap; the bias
-# measured against the noise-free policy (as above) and against the smoothed one. Second
-# half of training, means over probes and seeds, at replayed states and at start states.
+# measured against the noise-free policy (as above), and the bias of the smoothed rollouts:
+# the smaller twin at the perturbed first actions those rollouts took, against their
+# return. Second half of training, at replayed states and at start states: the means over
+# the probes of each seed, then the mean over seeds ± sample std over seeds.
 
 # %%
-print(f"{'agent':24s} | states   | true return | smoothed return |   gap |   bias | bias against the smoothed policy")
+print(f"{'agent':24s} | states   | true return | smoothed return |           gap |          bias | "
+      "bias of the smoothed rollouts")
 for name in [n for n in VARIANTS if VARIANTS[n].get("target_policy_noise")]:
     for where in ("replayed", "start"):
         steps, returns = mean_field(name, "returns", where)
-        _, smoothed = mean_field(name, "smoothed_returns", where)
-        _, estimates = mean_field(name, ESTIMATE[where], where)
-        true, noisy, est = (late_mean(v, steps).mean() for v in (returns, smoothed, estimates))
-        print(f"{name:24s} | {where:8s} | {true:11.1f} | {noisy:15.1f} | {true - noisy:5.1f} | {est - true:+6.1f} | "
-              f"{est - noisy:+.1f}")
+        late = {key: late_mean(mean_field(name, key, where)[1], steps)
+                for key in ("returns", "smoothed_returns", ESTIMATE[where], "smoothed_estimates")}
+        true, noisy = late["returns"], late["smoothed_returns"]
+        print(f"{name:24s} | {where:8s} | {true.mean():11.1f} | {noisy.mean():15.1f} | {mean_sd(true - noisy):>13s} | "
+              f"{mean_sd(late[ESTIMATE[where]] - true):>13s} | {mean_sd(late['smoothed_estimates'] - noisy)}")
 
 # %% [markdown]
 # ## 6. What each agent scores
@@ -348,9 +411,11 @@ for name in VARIANTS:
     per_seed = np.array([[r["mean"] for r in runs[name][seed]["evaluations"]] for seed in SEEDS])
     at = [r["steps"] / 1000 for r in runs[name][SEEDS[0]]["evaluations"]]
     ax.plot(at, per_seed.mean(axis=0), STYLES[name], marker="o", markersize=3, color=COLOURS[name], label=name)
+    for row in per_seed:  # each seed, thin
+        ax.plot(at, row, STYLES[name], color=COLOURS[name], linewidth=0.6, alpha=0.4)
 ax.set_xlabel("environment steps (thousands)")
 ax.set_ylabel("noise-free evaluation return")
-ax.set_title(f"Evaluation returns on Pendulum-v1 (mean over {len(SEEDS)} seeds)")
+ax.set_title(f"Evaluation returns on Pendulum-v1: mean over {len(SEEDS)} seeds (marked), each seed (thin)")
 ax.legend(fontsize=8)
 ax.grid(alpha=0.3)
 figure.tight_layout()
@@ -368,76 +433,76 @@ for name in VARIANTS:
 # %% [markdown]
 # ## 7. What the runs show
 #
-# From the full run above (3 seeds per agent, 100 episodes each, on this machine's CPU; each
-# run took 77 to 156 s alone on the machine, evaluations and probes included: the agents with
-# smoothing roll out their smoothed policy too, and take longer for it). "Second half" is the
-# mean over the probes of the second half of training; the numbers are means over the three
-# seeds, and a range is the three seeds' own values. With three seeds, a difference
-# between agents whose per-seed values overlap is not established.
+# From the full run above: 3 seeds per agent, 100 episodes each, on this machine's CPU, one
+# thread, beside a Stable-Baselines3 run on the other core (the first table gives each run's
+# training time). "Second half" is the mean over the probes of the second half of training;
+# ± is the sample std over the three seeds, and a range is the three seeds' own values. With
+# three seeds, a difference between agents whose per-seed values overlap is not established.
+# The final probe's standard errors over its 1 000 states are at most 0.6 (section 4): the
+# sampling of states is not what limits these comparisons, the seeds are.
 #
 # ### DDPG overestimates
 #
-# At replayed states DDPG's critic ends above the true return of its own policy on every
-# seed (+5.9 to +18.1), and at the start states by more (+21.9 in the mean). At the first
-# probe every critic is far above the truth because its policy is still poor (section 4);
-# the gap closes as the policy learns to swing up and its true return rises to meet the
-# estimate, and DDPG's estimate then stays above it.
+# At the paper's scale DDPG's critic ends above the true return of its own policy on every
+# seed, +9.4 to +19.7, each many standard errors from zero. At the first probe every critic is
+# far above the truth because its policy is still poor (section 4); the gap closes as the
+# policy learns to swing up and its true return rises to meet the estimate, and DDPG's
+# estimate then stays above it, at the start states too.
 
 # %% [markdown]
-# ### Clipped double-Q brings the bias to about zero
+# ### Clipped double-Q brings the bias near zero
 #
-# Clipped double-Q alone ends at +0.1 in the mean at replayed states, its seeds from -5.7
-# to +6.2. Its highest seed and DDPG's lowest almost meet, so three seeds show a lower
-# bias, not how much lower. Taking the smaller twin at measurement time matters little
-# (critic 1's own bias is within about half a point of the target critic's, in the
-# table); what lowers the estimate is training both critics on the smaller twin's targets.
+# Clipped double-Q alone ends at +0.3 to +7.0 at the paper's scale, every seed below DDPG's
+# lowest: here three seeds do separate it from DDPG, though not by how much. Taking the
+# smaller twin at measurement time matters little (critic 1's own final bias is within a
+# point of the twins' minimum, in the same table); what lowers the estimate is training both
+# critics on the smaller twin's targets.
 
 # %% [markdown]
 # ### Smoothing alone and the delay alone stay in DDPG's range
 #
-# Their final biases per seed, +5.4 to +8.6 and +16.3 to +20.8, overlap DDPG's at its low
-# and at its high end; their second-half means lie on either side of DDPG's, but three
-# seeds do not separate them from it. Delaying the actor slows learning (the evaluation
-# curve above); one reading is that its critic keeps overrating a policy that improves
-# more slowly.
+# Their final biases, +6.9 to +12.7 and +1.4 to +18.7, overlap DDPG's: three seeds do not
+# separate either from it. The delay alone spreads widest, one seed near zero and one as
+# high as DDPG's highest. Delaying the actor also slows early learning: the two agents with
+# the delay are the last to leave the lowest evaluation returns (section 6).
 
 # %% [markdown]
 # ### With double-Q and smoothing the bias turns negative, partly by construction
 #
-# Double-Q with smoothing ends below the truth on every seed (-7.6 to -1.9). Part of that
-# is built in: the smoothed policy's return is 2.3 below the noise-free policy's at
-# replayed states and 5.7 at start states (section 5), so against the policy the target
-# actually teaches, the second-half bias is -2.8 and -13.1. With the delay as well (TD3)
-# the bias is still moving at the end of the budget: at start states it falls through the
-# whole second half (the right panel of section 4) to -20.4 at the end (second-half mean
-# -1.4); at replayed states it is +6.3 over the second half and -1.0 at the end.
+# Double-Q with smoothing ends below the truth on every seed (−4.4 to −2.8). Part of that is
+# built in: the smoothed policy collects less than the noise-free one (the gap in section
+# 5), and measured against the smoothed rollouts, the critics asked about the same perturbed
+# actions, the final bias is closer to zero (−3.2 to −0.6), though below it on every seed.
+# With the delay as well (TD3) the seeds straddle zero (−5.6 to +1.4). At the start states
+# TD3's line falls through the whole second half (the right panel of section 4), from a
+# second-half mean of +2.0 to −16.7 at the last probe: a bias still moving when the budget
+# ends.
 
 # %% [markdown]
 # ### Where the bias is measured
 #
-# A hanging pendulum (the start states, true return about -104) and the mostly upright
-# replayed states (true returns -31.6 to -55.2 for the smoothed agents) give biases of
-# different size, and neither is always the smaller. Over the second half the start states
-# give the larger bias for DDPG (+14.9 against +9.0) and for the two double-Q agents
-# without the delay; for smoothing alone and the delay alone the two are within half a
-# point of each other; for TD3 they differ in sign (-1.4 at start states, +6.3 at replayed
-# states); and at the final probe the delay alone is larger at replayed states (+17.9
-# against +13.9). The paper's measure, at replayed states, follows the states the critic
-# learns from; the choice of states changes the size of the bias, and for TD3 its sign.
+# A hanging pendulum (the start states, true return about −104) and the mostly upright
+# replayed states give biases of different size, and neither is always the smaller. Over the
+# second half (section 4's table) the start states give the lower bias for the two double-Q
+# agents without the delay and for smoothing alone, the higher for the delay alone (one
+# seed's spike), and about the same for DDPG (+11.9 against +13.0). For double-Q alone the
+# sign differs. The paper's measure, at replayed states, follows the states the critic
+# learns from; the choice of states changes the size of the bias, and can change its sign.
 
 # %% [markdown]
 # ### What each agent scores
 #
-# **On Pendulum the returns barely differ.** The test returns' means lie between -134.9
-# (delay alone) and -124.6 (smoothing alone), the sample std over seeds from 3.7 to 17.7:
-# no agent differs from DDPG (-132.4 ± 17.7, the sample std of its seeds' means) by more
-# than the spread of three seeds. Pendulum is easy enough that a critic a few points too
-# optimistic still leads to a good policy. The TD3 paper measured the bias on MuJoCo tasks,
-# where DDPG's estimate rose far above the truth; notebook 11 measures it on LunarLander
-# and compares DDPG with TD3 on LunarLander and BipedalWalker.
+# **On Pendulum the returns barely differ.** The test returns' means lie between −136.3
+# (clipped double-Q) and −124.7 (DDPG), the sample std over seeds from 10.1 to 21.7: no agent
+# differs from DDPG by more than the spread of three seeds. Pendulum is easy enough that a
+# critic a few points too optimistic still leads to a good policy. The TD3 paper measured
+# the bias on MuJoCo tasks, where DDPG's estimate rose far above the truth; notebook 11
+# measures it on LunarLander and compares DDPG with TD3 on LunarLander and BipedalWalker.
 
 # %% [markdown]
-# These runs were made on the 2-core AMD EPYC; the Pendulum rows of the
+# These runs were made on the 2-core AMD EPYC, one thread each; an earlier run of this
+# notebook on the same CPU, alone on both cores, gave other digits (this run replaces it). The
+# Pendulum rows of the
 # [table across environments](../benchmarks/README.md#across-environments-five-tasks-three-seeds-each)
 # were made on another CPU, so the same seeds give other digits there (README, "Which digits
 # you will see").
