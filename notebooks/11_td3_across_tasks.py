@@ -16,8 +16,9 @@
 # # 11 · DDPG against TD3 on harder tasks
 #
 # Notebook 10 measured the critic's bias on Pendulum: DDPG's critic ended
-# [+11.5](10_td3_overestimation.ipynb) above the true discounted return of its own policy at
-# states from its replay buffer; clipped double-Q brought that to about zero, and with all
+# [+15.9](10_td3_overestimation.ipynb) above the true discounted return of its own policy at
+# states from its replay buffer (the mean of three seeds); clipped double-Q brought that near
+# zero, and with all
 # three of TD3's changes the bias was still moving at the end of the budget. The test returns
 # hardly moved, because Pendulum is easy. This notebook asks three questions where the tasks
 # are harder:
@@ -195,15 +196,15 @@ for algorithm in ("DDPG", "TD3"):
 # hovering while the estimates stay near zero (printed above). That is the spike at the left.
 # After it the two algorithms part:
 #
-# - **DDPG's critic overrates its policy by more than the policy's value.** Its bias peaks at
-#   +99.9 to +221.8 on the three seeds and ends +51.4 to +69.3 above the truth: its final
+# - **DDPG's critic overrates its policy by more than the policy's value.** On the three
+#   seeds its bias ends +51.4 to +69.3 above the truth, after peaks far higher: its final
 #   estimates are 2.39 to 3.14 times the discounted return its policy collects from these
 #   start states (the table above).
-# - **TD3's critic tracks the truth.** Its bias ends between −12.4 and +7.5, after excursions
-#   of up to +83.3 that came back down.
+# - **TD3's critic tracks the truth.** Its bias ends within about a dozen points of zero,
+#   after excursions that came back down.
 #
-# On Pendulum the same start-state measurement ended at [+21.9](10_td3_overestimation.ipynb)
-# for DDPG, against a value of about −100 (notebook 10): on LunarLander the bias is larger,
+# On Pendulum the same start-state measurement ended at [+16.0](10_td3_overestimation.ipynb)
+# for DDPG (the mean of three seeds), against a value of about −100 (notebook 10): on LunarLander the bias is larger,
 # and far larger relative to the value.
 
 # %% [markdown]
@@ -245,13 +246,13 @@ for algorithm in ("DDPG", "TD3"):
 
 # %% [markdown]
 # The two algorithms' evaluations run close together for most of the budget. Late in it,
-# DDPG's seed 0 climbs: it first evaluates above 200 at 107 648 steps and tests at 233.2. No
-# other seed of either algorithm evaluates at 200 (printed above; each algorithm's curve stops
-# near the last evaluation of its seed with the fewest, since evaluations come every 20
-# episodes and episodes differ in length).
+# DDPG's seed 0 climbs: it is the only seed of either algorithm that evaluates above 200, and
+# it tests at 233.2 (printed above; each algorithm's curve stops near the last evaluation of
+# its seed with the fewest, since evaluations come every 20 episodes and episodes differ in
+# length).
 #
-# So at this budget the critic that overrates by a factor of 2.39 to 3.14 gave the one policy
-# that lands, and TD3 learned more slowly. Two of TD3's changes plausibly slow it, though
+# So at this budget DDPG, whose critics overrate most, gave the one policy that lands, and
+# TD3 learned more slowly. Two of TD3's changes plausibly slow it, though
 # these runs do not measure them apart: its actor takes one step for every two of the
 # critic's, and a target built from the smaller of two critics passes optimistic values on
 # more cautiously. Three seeds a side cannot rank the two algorithms; section 5 shows why.
@@ -285,8 +286,8 @@ for algorithm in ("DDPG", "TD3"):
 # Neither algorithm learns to walk in 150 000 steps: every evaluation of every seed lies
 # between −181 and −71 (the task charges −100 for a fall; a walker that reaches the end scores
 # about 300). DDPG's evaluations swing too much from one to the next to call a trend. TD3's
-# seed 1 settles on one behaviour early and repeats it: all 159 of its evaluations lie within
-# half a point of each other. There are so many because it falls almost at once, so its
+# seed 1 settles on one behaviour early and repeats it: all its evaluations lie within half
+# a point of each other. It has many of them because it falls almost at once, so its
 # episodes are short and an evaluation every 20 episodes comes often.
 #
 # The BipedalWalker runs probed their critics too (every 10 training episodes). One line per
@@ -315,10 +316,9 @@ for algorithm in ("DDPG", "TD3"):
 
 # %% [markdown]
 # DDPG overestimates on BipedalWalker too, though its policies never walk: its critics end
-# +36.5 to +49.3 above the true returns (+56.3 to +60.9 averaged over the second half),
-# while the true returns at the end lie between -22.9 and -9.8. TD3's end within -3.5 to
-# +5.2 of theirs. The same pattern as on LunarLander, on a task neither algorithm learns
-# at this budget.
+# +36.5 to +49.3 above the true returns, which are small and negative at the end; TD3's end
+# within a few points of theirs (the table above). The same pattern as on LunarLander, on a
+# task neither algorithm learns at this budget.
 
 # %% [markdown]
 # ## 3. DDPG against TD3 across tasks
@@ -355,14 +355,15 @@ for env_id in ("Pendulum-v1", "LunarLander-v3", "BipedalWalker-v3"):
 # %% [markdown]
 # ## 4. What the runs show
 #
-# From the 18 runs above (3 seeds per task and algorithm, at this package's budgets):
+# From the runs above (three seeds per task and algorithm, at this package's budgets):
 #
 # - **The bias is real and large on LunarLander.** DDPG's critic ends +51.4 to +69.3 above
-#   the true discounted return of its own policy, TD3's within −12.4 to +7.5. On Pendulum
-#   (notebook 10) DDPG's start-state bias ended at [+21.9](10_td3_overestimation.ipynb); with
-#   TD3's three changes the line fell through zero and was still falling at the end
-#   ([−1.4](10_td3_overestimation.ipynb) averaged over the second half, its last probe lower):
-#   a line still moving, not an underestimate TD3 settles on.
+#   the true discounted return of its own policy, TD3's within about a dozen points of zero.
+#   On Pendulum (notebook 10) DDPG's start-state bias ended at
+#   [+16.0](10_td3_overestimation.ipynb); with TD3's three changes the line fell through zero
+#   and was still falling at the end ([+2.0](10_td3_overestimation.ipynb) averaged over the
+#   second half, [−16.7](10_td3_overestimation.ipynb) at its last probe): a line still moving,
+#   not an underestimate TD3 settles on.
 # - **No ranking at these budgets.** TD3 tests no higher than DDPG on any of the three tasks
 #   (section 3: mean ± sample std of three seeds' test means). Three seeds a side and spreads
 #   this wide carry only "TD3 was not better here".
@@ -483,7 +484,7 @@ for task in tasks:
 # %% [markdown]
 # On LunarLander every run learns to land. TD3's five seeds test at 218.3 ± 34.0 (mean ±
 # sample std of the seeds' means), level with the zoo's TD3. DDPG's five spread far wider,
-# from 45.0 to 229.4, the best of them level with the zoo's DDPG. DDPG's medians lie far
+# the best of them level with the zoo's DDPG (the table above). DDPG's medians lie far
 # above its means: the typical episode lands, and crashes and hovering pull the mean down.
 # With five seeds a side, P(TD3 > DDPG) is 0.84 with an interval from 0.52 to 1.00: by the
 # course's rule TD3 beats DDPG here, and only just, since the interval's low end barely
@@ -513,9 +514,10 @@ for task in tasks:
 #
 # Sections 1 and 2 probed critic 1 from 5 start states with one rollout each. For the runs of
 # section 5, `benchmarks/final_bias.py` restores each trained agent from its last checkpoint
-# and measures its bias closer to the paper's way (notebook 10 has the details): the estimate
-# of the critic the Bellman target uses (the smaller of TD3's twins) beside critic 1's, from
-# 20 start states the runs never met, against the true return averaged over 10 rollouts per
+# and measures its bias closer to the paper's way (notebook 10 has the details): the smaller
+# of TD3's two online critics at the online actor's action (the minimum its Bellman target
+# takes, there over the target networks) beside critic 1's, from 20 start states the runs
+# never met, against the true return averaged over 10 rollouts per
 # state (LunarLander's engines scatter at random); for TD3 also the return of the smoothed
 # policy whose value its target teaches. Box2D's states cannot be set from an observation,
 # so unlike notebook 10 there are no replayed states.
@@ -523,20 +525,33 @@ for task in tasks:
 # %%
 FINAL_BIAS = Path("..") / "benchmarks" / "results" / "published_bias"
 final_bias = [json.loads(path.read_text()) for path in sorted(FINAL_BIAS.glob("*.json"))]
-print(f"{'preset':32s} | seed | states x rollouts | target critic | critic 1 | true return | bias (target) | "
+
+
+def standard_error(record, key):
+    """The bias's standard error over the probe's start states: sample std of estimate - return / sqrt(n)."""
+    differences = np.array(record[key]) - np.array(record["returns"])
+    return differences.std(ddof=1) / np.sqrt(len(differences))
+
+
+print(f"{'preset':32s} | seed | states x rollouts | twin min | critic 1 | true return | bias (twin min) ± se | "
       "bias (critic 1) | smoothed return | smoothing gap")
 for record in final_bias:
     smoothed = (f"{record['smoothed_return']:15.1f} | {record['smoothing_gap']:+13.1f}" if "smoothing_gap" in record
                 else f"{'-':>15s} | {'-':>13s}")
     print(f"{record['preset']:32s} | {record['seed']:4d} | {record['states']:>8d} x {record['rollouts']:<6d} | "
-          f"{record['target_estimate']:13.1f} | {record['estimate']:8.1f} | {record['return']:11.1f} | "
-          f"{record['target_bias']:+13.1f} | {record['bias']:+15.1f} | {smoothed}")
+          f"{record['twin_min_estimate']:8.1f} | {record['estimate']:8.1f} | {record['return']:11.1f} | "
+          f"{record['twin_min_bias']:+12.1f} ± {standard_error(record, 'twin_min_estimates'):4.1f} | "
+          f"{record['bias']:+15.1f} | {smoothed}")
+print("se: the standard error over each run's start states (sample std of estimate - return over the states, "
+      "over the square root of their number); it holds the start states' sampling, not the training seed's")
 
 # %% [markdown]
 # **What the final measurement shows.** On LunarLander DDPG's critics overrate their own
-# policies by +25.8 to +33.6, two to four times the value, and TD3's underrate theirs a little
-# (−10.2 to −3.1); TD3's twins agree within half a point, and smoothing builds in almost
-# nothing. On Pendulum the two barely differ (DDPG +11.1 to +12.3, TD3 +10.0 to +10.7).
+# policies on every seed, by +25.8 to +33.6, and TD3's underrate theirs a little; TD3's twins
+# agree within half a point, and smoothing builds in almost nothing. On Pendulum the two
+# barely differ: all six seeds lie between +10.0 and +12.3 (the table above). On both Box2D
+# tasks every DDPG bias lies at least six standard errors from zero: another draw of 20
+# start states would not erase it.
 
 # %% [markdown]
 # On BipedalWalker DDPG overrates on every seed, from +18.7 (seed 2, the one that walks from
@@ -587,12 +602,12 @@ display(Markdown(zoo_agent.table(ZOO_AGENTS)))
 # %% [markdown]
 # **The zoo's agent on our test.** On gymnasium's `LunarLander-v3`, from our test seeds, the
 # zoo's final DDPG policy scores 230.3, its published figure: neither our test nor our version
-# of the task makes the gap. Its training, though, looked like ours: its last 300 training
-# episodes average 176.9 and its evaluations of the last 100 000 steps 171.2, both inside the
-# range of our five seeds. What it had was a final policy from the good end of the swings
-# that every run here shows late in training. Our own seeds show both ends: seed 3 trained
-# best of all (208.9 over its last 300 training episodes) and its final policy tests at 45.0;
-# seed 4 trained no better than the zoo's run (170.9) and tests at 229.4, level with the zoo's.
+# of the task makes the gap. Its training, though, looked like ours: the means of its last
+# 300 training episodes and of its evaluations in the last 100 000 steps lie inside the range
+# of our five seeds (the table above). What it had was a final policy from the good end of
+# the swings that every run here shows late in training. Our own seeds show both ends:
+# seed 3 trained best of all and its final policy tests at 45.0; seed 4 trained no better
+# than the zoo's run and tests at 229.4, level with the zoo's.
 
 # %% [markdown]
 # On BipedalWalker the zoo's run trained better than ours until the end: its last 300
@@ -665,17 +680,17 @@ plt.show()
 
 # %% [markdown]
 # **What the table can say so far.** On LunarLander our DDPG storing cut-offs as terminal
-# has three runs, 112.5, 197.2 and 48.7. Their IQM, 119.5, sits below our default runs'
-# 146.1, and the probability that one of them tests above one of ours is 0.47 with an
-# interval from 0.00 to 0.87. Three runs rank nothing, but they show no lift toward the
-# zoo's 230.2. Stable-Baselines3's own DDPG has one run of each handling so far, both in the
-# same range: bootstrapping cut-offs as ours do and storing them as terminal as the zoo's SB3
-# 1.0 did (the table's two SB3 rows). So the answer on LunarLander, from
-# these runs: the zoo's handling of cut-offs does not explain its figure; one run's good
-# final policy does, as its own agent showed above. On BipedalWalker our one such run tests
-# at −116.9 and trained like our other runs, not like the zoo's: none of the differences
-# tested explains that gap yet. The minutes are no speed comparison: the runs marked
-# contended shared their core with other work.
+# has three runs: their IQM, 119.5, sits below our default runs' 146.1, and the probability
+# that one of them tests above one of ours is 0.47 with an interval from 0.00 to 0.87. Three
+# runs rank nothing, but they show no lift toward the zoo's 230.2. Stable-Baselines3's own
+# DDPG has two runs of each handling so far, all inside the range of our five: bootstrapping
+# cut-offs as ours do, and storing them as terminal as the zoo's SB3 1.0 did (the table's two
+# SB3 rows). So the answer on LunarLander, from these runs: neither the zoo's handling of
+# cut-offs nor our implementation explains its figure; one run's good final policy does, as
+# its own agent showed above. On BipedalWalker our one such run tests at −116.9 and trained
+# like our other runs, not like the zoo's: none of the differences tested explains that gap
+# yet. The minutes are no speed comparison: the runs marked contended shared their core with
+# other work.
 
 # %% [markdown]
 # ## 8. What this chapter concludes
@@ -696,12 +711,14 @@ plt.show()
 #   scores its figure on our test, and its training looked like ours. On BipedalWalker the
 #   zoo's run trained better than ours until the end. Storing cut-offs as terminal, the
 #   zoo's way, explained neither: three runs on LunarLander and one on BipedalWalker tested
-#   like ours. The other differences are still open.
+#   like ours, and so did Stable-Baselines3's own DDPG on LunarLander, both ways. On
+#   BipedalWalker the other differences are still open.
 #
 # The lesson reaches past DDPG and TD3: a final test is one point on a curve that swings, so
 # algorithms are compared on several seeds, with intervals that say how far the seeds
 # carry.
-#
+
+# %% [markdown]
 # ## References
 #
 # - S. Fujimoto, H. van Hoof, D. Meger (2018). *Addressing Function Approximation Error in
