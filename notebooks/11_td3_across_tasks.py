@@ -18,9 +18,8 @@
 # Notebook 10 measured the critic's bias on Pendulum: DDPG's critic ended
 # [+15.9](10_td3_overestimation.ipynb) above the true discounted return of its own policy at
 # states from its replay buffer (the mean of three seeds); clipped double-Q brought that near
-# zero, and with all
-# three of TD3's changes the bias was still moving at the end of the budget. The test returns
-# hardly moved, because Pendulum is easy. This notebook asks three questions where the tasks
+# zero, and with all three of TD3's changes the seeds straddled zero. The test returns hardly
+# moved, because Pendulum is easy. This notebook asks three questions where the tasks
 # are harder:
 #
 # - **How large is DDPG's bias on LunarLander** (the continuous version, `continuous=True`),
@@ -683,9 +682,9 @@ plt.show()
 # has three runs: their IQM, 119.5, sits below our default runs' 146.1, and the probability
 # that one of them tests above one of ours is 0.47 with an interval from 0.00 to 0.87. Three
 # runs rank nothing, but they show no lift toward the zoo's 230.2. Stable-Baselines3's own
-# DDPG has two runs of each handling so far, all inside the range of our five: bootstrapping
-# cut-offs as ours do, and storing them as terminal as the zoo's SB3 1.0 did (the table's two
-# SB3 rows). So the answer on LunarLander, from these runs: neither the zoo's handling of
+# DDPG has three runs bootstrapping cut-offs as ours do and two storing them as terminal as
+# the zoo's SB3 1.0 did, all inside the range of our five (the table's two SB3 rows); one of
+# them, like our seed 4, tests level with the zoo's figure. So the answer on LunarLander, from these runs: neither the zoo's handling of
 # cut-offs nor our implementation explains its figure; one run's good final policy does, as
 # its own agent showed above. On BipedalWalker our one such run tests at −116.9 and trained
 # like our other runs, not like the zoo's: none of the differences tested explains that gap
