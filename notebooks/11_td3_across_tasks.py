@@ -522,14 +522,15 @@ for task in tasks:
 # so unlike notebook 10 there are no replayed states.
 
 # %%
+from ddpg_tf.analysis.bias import mean_and_standard_error
+
 FINAL_BIAS = Path("..") / "benchmarks" / "results" / "published_bias"
 final_bias = [json.loads(path.read_text()) for path in sorted(FINAL_BIAS.glob("*.json"))]
 
 
 def standard_error(record, key):
     """The bias's standard error over the probe's start states: sample std of estimate - return / sqrt(n)."""
-    differences = np.array(record[key]) - np.array(record["returns"])
-    return differences.std(ddof=1) / np.sqrt(len(differences))
+    return mean_and_standard_error(np.array(record[key]) - np.array(record["returns"]))[1]
 
 
 print(f"{'preset':32s} | seed | states x rollouts | twin min | critic 1 | true return | bias (twin min) ± se | "

@@ -127,7 +127,8 @@ def test_pendulum_in_numpy_gives_the_environments_returns():
     Equal to about 1e-13: numpy's sine and cosine over an array may round the last bit
     differently from the same functions on one number, and 250 steps carry that along.
     """
-    from ddpg_tf.analysis.pendulum_rollouts import pendulum_returns
+    from ddpg_tf.analysis.bias import _discounted_returns
+    from ddpg_tf.analysis.pendulum_rollouts import PendulumBatch
     from ddpg_tf.fast.numpy_policy import numpy_forward
 
     agent = DDPGAgent(3, 1, 2.0, hidden_units=(16,), seed=3)
@@ -142,7 +143,8 @@ def test_pendulum_in_numpy_gives_the_environments_returns():
 
     for noisy in (False, True):
         perturb = noise_stream() if noisy else None
-        returns, first = pendulum_returns(observations, forward, 0.99, 250, perturb=perturb)
+        returns, first = _discounted_returns(PendulumBatch(observations).step, observations, forward, 0.99, 250,
+                                             perturb)  # fmt: skip
         envs = [gym.make("Pendulum-v1").unwrapped for _ in observations]
         states, totals = observations.copy(), np.zeros(len(envs))
         replay = noise_stream() if noisy else None
@@ -160,7 +162,7 @@ def test_pendulum_in_numpy_gives_the_environments_returns():
             discount *= 0.99
         np.testing.assert_allclose(returns, totals, rtol=1e-12)
     with pytest.raises(ValueError, match="rows of 3"):
-        pendulum_returns(observations[:, :2], forward, 0.99, 10)
+        PendulumBatch(observations[:, :2])
 
 
 def test_the_smoothed_estimate_asks_the_critics_about_the_actions_the_smoothed_rollouts_took():

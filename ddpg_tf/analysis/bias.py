@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from ddpg_tf.agent import DDPGAgent
-from ddpg_tf.analysis.pendulum_rollouts import pendulum_returns
+from ddpg_tf.analysis.pendulum_rollouts import PendulumBatch
 from ddpg_tf.callbacks import Callback
 from ddpg_tf.fast.numpy_policy import numpy_forward
 
@@ -61,7 +61,7 @@ def estimate_and_return(
     forward = numpy_forward(agent.actor)  # numpy: rollouts are many small forward passes
 
     def per_start(values: np.ndarray) -> np.ndarray:  # the mean over each start state's rollouts
-        return np.asarray(values, np.float64).reshape(len(seeds), rollouts, *np.shape(values)[1:]).mean(axis=1)
+        return np.asarray(values, np.float64).reshape(len(seeds), rollouts).mean(axis=1)
 
     def returns_and_first_actions(perturb: Any = None) -> tuple[np.ndarray, np.ndarray]:
         states = []
@@ -71,7 +71,7 @@ def estimate_and_return(
                 states.append(env.reset(seed=seed)[0])
                 if k > 0:  # the same start state, other randomness from here on
                     env.np_random = np.random.default_rng([seed, k])
-        totals, first = _discounted_returns(envs, states, forward, agent.gamma, horizon, perturb)
+        totals, first = _discounted_returns(_stepping(envs, states), states, forward, agent.gamma, horizon, perturb)
         return per_start(totals), first
 
     returns, _ = returns_and_first_actions()
@@ -110,7 +110,7 @@ def _record(agent: DDPGAgent, states: np.ndarray, returns: np.ndarray,
                               "return": float(returns.mean()),
                               "twin_min_estimates": [float(q) for q in twin_min]}  # fmt: skip
     for prefix, estimates in (("", q1), ("twin_min_", twin_min)):
-        record[f"{prefix}bias"], record[f"{prefix}bias_se"] = _mean_and_standard_error(estimates - returns)
+        record[f"{prefix}bias"], record[f"{prefix}bias_se"] = mean_and_standard_error(estimates - returns)
     if smoothed is not None:
         smoothed_returns, smoothed_estimates = (np.asarray(v, np.float64) for v in smoothed)
         record.update(smoothed_returns=[float(r) for r in smoothed_returns],
@@ -118,11 +118,11 @@ def _record(agent: DDPGAgent, states: np.ndarray, returns: np.ndarray,
                       smoothed_return=float(smoothed_returns.mean()),
                       smoothing_gap=float(returns.mean() - smoothed_returns.mean()))  # fmt: skip
         smoothed_differences = smoothed_estimates - smoothed_returns
-        record["smoothed_bias"], record["smoothed_bias_se"] = _mean_and_standard_error(smoothed_differences)
+        record["smoothed_bias"], record["smoothed_bias_se"] = mean_and_standard_error(smoothed_differences)
     return record
 
 
-def _mean_and_standard_error(differences: np.ndarray) -> tuple[float, float]:
+def mean_and_standard_error(differences: np.ndarray) -> tuple[float, float]:
     """The mean of per-state differences and its standard error (sample std / sqrt(n); nan for one state)."""
     n = len(differences)
     error = float(np.std(differences, ddof=1) / np.sqrt(n)) if n > 1 else float("nan")
@@ -133,33 +133,29 @@ def _critic_estimates(agent: DDPGAgent, states: np.ndarray,
                       actions: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
     """Critic 1's ``Q(s, a)`` at each state, and the smaller of the online twins' (critic 1 for DDPG).
 
-    ``a`` is the online actor's ``mu(s)`` unless ``actions`` are given. Large batches go
-    through in chunks (the paper's thousand states are one probe).
+    ``a`` is the online actor's ``mu(s)`` unless ``actions`` are given.
     """
     import tensorflow as tf
 
-    q1, twin_min, chunk = [], [], 4096
+    states = tf.constant(np.asarray(states, np.float32))
+    chosen = agent.actor(states) if actions is None else tf.constant(actions, tf.float32)
+    q1 = agent.critic(states, chosen).numpy()[:, 0].astype(np.float64)
     twin = getattr(agent, "critic_2", None)
-    for start in range(0, len(states), chunk):
-        some_states = tf.constant(np.asarray(states[start:start + chunk], np.float32))
-        chosen = agent.actor(some_states) if actions is None else tf.constant(actions[start:start + chunk], tf.float32)
-        first = agent.critic(some_states, chosen).numpy()[:, 0].astype(np.float64)
-        q1.append(first)
-        twin_min.append(np.minimum(first, twin(some_states, chosen).numpy()[:, 0]) if twin is not None else first)
-    if not q1:
-        return np.zeros(0), np.zeros(0)
-    return np.concatenate(q1), np.concatenate(twin_min)
+    return q1, (np.minimum(q1, twin(states, chosen).numpy()[:, 0]) if twin is not None else q1)
 
 
-def _discounted_returns(envs: list[Any], states: list[Any], forward: Any, gamma: float, horizon: int,
+def _discounted_returns(step: Any, states: Any, forward: Any, gamma: float, horizon: int,
                         perturb: Any = None) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
-    """Discounted returns of rollouts run side by side, each in its environment from its state, and their first actions.
+    """Discounted returns of rollouts run side by side from ``states``, and their first actions.
 
-    One forward pass of the actor per step serves every rollout still running: probing
-    tens of states costs little more than probing one.
+    ``step(actions, running)`` moves every rollout still running one step on and gives back
+    the next states, the rewards and which rollouts ended: gymnasium environments one by one
+    (``_stepping``) or a task's physics for the whole batch (``BATCH_ROLLOUTS``). One forward
+    pass of the actor per step serves every rollout still running: probing tens of states
+    costs little more than probing one.
     """
     states = np.array(states, np.float32)
-    totals, running, discount = np.zeros(len(envs)), np.ones(len(envs), bool), 1.0
+    totals, running, discount = np.zeros(len(states)), np.ones(len(states), bool), 1.0
     first_actions = None
     for _ in range(horizon):
         actions = forward(states)
@@ -167,15 +163,27 @@ def _discounted_returns(envs: list[Any], states: list[Any], forward: Any, gamma:
             actions = perturb(actions)
         if first_actions is None:
             first_actions = np.array(actions, np.float32)
-        for i in np.flatnonzero(running):
-            state, reward, terminated, truncated, _ = envs[i].step(actions[i])
-            states[i] = state
-            totals[i] += discount * float(reward)
-            running[i] = not (terminated or truncated)
+        states, rewards, ended = step(actions, running)
+        totals[running] += discount * rewards[running]
+        running &= ~ended
         discount *= gamma
         if not running.any():
             break
     return totals, (first_actions if first_actions is not None else np.array(forward(states), np.float32))
+
+
+def _stepping(envs: list[Any], states: list[Any]) -> Any:
+    """``_discounted_returns``'s step through gymnasium environments, each from its state."""
+    states = np.array(states, np.float32)
+
+    def step(actions: np.ndarray, running: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        rewards, ended = np.zeros(len(envs)), np.zeros(len(envs), bool)
+        for i in np.flatnonzero(running):
+            states[i], rewards[i], terminated, truncated, _ = envs[i].step(actions[i])
+            ended[i] = terminated or truncated
+        return states, rewards, ended
+
+    return step
 
 
 def _smoothing(agent: DDPGAgent, seed: int) -> Any:
@@ -195,7 +203,7 @@ def _smoothing(agent: DDPGAgent, seed: int) -> Any:
 # Tasks whose rollouts can start at a replayed state: their physics stepped for a whole batch of
 # observations at once (Box2D's bodies cannot be set from an observation: there, start states
 # are what one can measure).
-BATCH_ROLLOUTS = {"Pendulum-v1": pendulum_returns}
+BATCH_ROLLOUTS = {"Pendulum-v1": PendulumBatch}
 
 
 def _check_states_can_be_set(env_id: str) -> None:
@@ -216,13 +224,13 @@ def replayed_states_bias(agent: DDPGAgent, env_id: str, states: np.ndarray, hori
     """
     _check_states_can_be_set(env_id)
     states = np.asarray(states, np.float32)
-    rollout = BATCH_ROLLOUTS[env_id]
+    physics = BATCH_ROLLOUTS[env_id]
     forward = numpy_forward(agent.actor)
-    returns, _ = rollout(states, forward, agent.gamma, horizon)
+    returns, _ = _discounted_returns(physics(states).step, states, forward, agent.gamma, horizon)
     smoothed_rollouts = None
     if smoothed:
-        smoothed_returns, first_actions = rollout(states, forward, agent.gamma, horizon,
-                                                  perturb=_smoothing(agent, len(states)))  # fmt: skip
+        smoothed_returns, first_actions = _discounted_returns(physics(states).step, states, forward, agent.gamma,
+                                                              horizon, _smoothing(agent, len(states)))  # fmt: skip
         smoothed_rollouts = smoothed_returns, _critic_estimates(agent, states, first_actions)[1]
     return _record(agent, states, returns, smoothed_rollouts)
 

@@ -9,56 +9,36 @@ gymnasium's ``PendulumEnv.step``; ``tests/test_bias.py`` holds the two to the sa
 
 from __future__ import annotations
 
-from collections.abc import Callable
-
 import numpy as np
 
-Policy = Callable[[np.ndarray], np.ndarray]
 
-
-def pendulum_returns(
-    observations: np.ndarray,
-    policy: Policy,
-    gamma: float,
-    horizon: int,
-    perturb: Policy | None = None,
-    g: float = 10.0,
-) -> tuple[np.ndarray, np.ndarray]:
-    """Discounted returns of ``policy`` from each Pendulum observation, and the first actions it took.
+class PendulumBatch:
+    """Pendulum-v1 from a batch of observations, each row the state it describes.
 
     :param observations: ``(n, 3)`` rows of ``(cos theta, sin theta, angular speed)``, as the
-        environment observes them; each rollout starts from the state that row describes.
-    :param policy: maps a ``(n, 3)`` float32 batch of observations to ``(n, 1)`` torques.
-    :param perturb: applied to every step's actions (TD3's smoothing noise), first one included.
+        environment observes them.
     :param g: gravity, as ``gym.make("Pendulum-v1", g=...)``.
-    :return: ``(returns, first_actions)``: the first actions are the ones the rollouts took
-        (perturbed, if ``perturb``), so a critic can be asked about exactly those.
     """
-    observations = np.asarray(observations, np.float32)
-    if observations.ndim != 2 or observations.shape[1] != 3:
-        raise ValueError(f"Pendulum observations are rows of 3 (cos, sin, speed), got shape {observations.shape}")
-    theta = np.arctan2(observations[:, 1].astype(np.float64), observations[:, 0].astype(np.float64))
-    speed = observations[:, 2].astype(np.float64)
-    mass, length, dt, max_speed, max_torque = 1.0, 1.0, 0.05, 8, 2.0  # PendulumEnv's constants
-    totals, discount, first_actions = np.zeros(len(observations)), 1.0, None
-    states = observations
-    for _ in range(horizon):
-        actions = np.asarray(policy(states), np.float32)
-        if perturb is not None:
-            actions = np.asarray(perturb(actions), np.float32)
-        if first_actions is None:
-            first_actions = actions.copy()
-        torque = np.clip(actions[:, 0], -max_torque, max_torque)
-        costs = _angle_normalize(theta) ** 2 + 0.1 * speed**2 + 0.001 * (torque**2)
-        speed = speed + (3 * g / (2 * length) * np.sin(theta) + 3.0 / (mass * length**2) * torque) * dt
-        speed = np.clip(speed, -max_speed, max_speed)
-        theta = theta + speed * dt
-        totals += discount * -costs
-        discount *= gamma
-        states = np.stack([np.cos(theta), np.sin(theta), speed], axis=1).astype(np.float32)
-    if first_actions is None:
-        first_actions = np.asarray(policy(observations), np.float32)
-    return totals, first_actions
+
+    MASS, LENGTH, DT, MAX_SPEED, MAX_TORQUE = 1.0, 1.0, 0.05, 8, 2.0  # PendulumEnv's constants
+
+    def __init__(self, observations: np.ndarray, g: float = 10.0) -> None:
+        observations = np.asarray(observations, np.float32)
+        if observations.ndim != 2 or observations.shape[1] != 3:
+            raise ValueError(f"Pendulum observations are rows of 3 (cos, sin, speed), got shape {observations.shape}")
+        self.theta = np.arctan2(observations[:, 1].astype(np.float64), observations[:, 0].astype(np.float64))
+        self.speed = observations[:, 2].astype(np.float64)
+        self.g = g
+
+    def step(self, actions: np.ndarray, running: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Every state one step on: the next observations, the rewards, and which ended (none: no time limit)."""
+        torque = np.clip(np.asarray(actions, np.float32)[:, 0], -self.MAX_TORQUE, self.MAX_TORQUE)
+        costs = _angle_normalize(self.theta) ** 2 + 0.1 * self.speed**2 + 0.001 * (torque**2)
+        acceleration = 3 * self.g / (2 * self.LENGTH) * np.sin(self.theta) + 3.0 / (self.MASS * self.LENGTH**2) * torque
+        self.speed = np.clip(self.speed + acceleration * self.DT, -self.MAX_SPEED, self.MAX_SPEED)
+        self.theta = self.theta + self.speed * self.DT
+        observations = np.stack([np.cos(self.theta), np.sin(self.theta), self.speed], axis=1).astype(np.float32)
+        return observations, -costs, np.zeros(len(costs), bool)
 
 
 def _angle_normalize(x: np.ndarray) -> np.ndarray:
