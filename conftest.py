@@ -6,6 +6,10 @@ import os
 # tiny DDPG_QUICK budget under the tests unless DDPG_QUICK is set otherwise.
 os.environ.setdefault("DDPG_QUICK", "1")
 os.environ.setdefault("TF_CPP_MIN_LOG_LEVEL", "2")
+# Compiling an agent's XLA programs takes seconds, a test's short run milliseconds: the suite's agents
+# (notebooks' kernels and worker processes too) default to jit_compile=False; the tests marked
+# ``xla`` (tests/conftest.py) and every agent given jit_compile=True still compile.
+os.environ.setdefault("DDPG_TF_JIT_COMPILE", "0")
 os.environ.setdefault("MPLBACKEND", "module://matplotlib_inline.backend_inline")
 # Ray starts its workers at nice 15; under ``make test`` the other xdist worker keeps a core busy
 # at nice 0, so a Ray worker got a sliver of a core and took minutes to import TensorFlow

@@ -9,14 +9,34 @@ Defaults are the tutorial's where it has one; the other options are off by defau
 from __future__ import annotations
 
 import dataclasses
+import os
 from collections.abc import Mapping, Sequence
 from typing import Any
 
 NOISE_TYPE_CHOICES = ("gaussian", "ou", "parameter")
 
+# Set to 0, the default of ``jit_compile`` is False for the processes that inherit it.
+JIT_COMPILE_VARIABLE = "DDPG_TF_JIT_COMPILE"
+
+
+def default_jit_compile() -> bool:
+    """True (XLA) unless ``DDPG_TF_JIT_COMPILE=0``: the test suite's way to skip compiling where it checks logic.
+
+    Compiling an agent's XLA programs takes seconds, the short runs of a test milliseconds,
+    so most tests would spend their time in the compiler; ``make test`` turns XLA off by
+    default and keeps it on in the tests that check the compiled agents (``pytest.mark.xla``).
+    An agent given ``jit_compile=`` explicitly is not affected.
+    """
+    value = os.environ.get(JIT_COMPILE_VARIABLE, "1")
+    if value not in ("0", "1"):
+        raise ValueError(f"{JIT_COMPILE_VARIABLE} must be 0 or 1, got {value!r}")
+    return value == "1"
+
 
 def _field(default: Any, help: str, **metadata: Any) -> Any:
-    """A dataclass field whose ``help`` documents it here, in ``--help`` and in the docs."""
+    """A dataclass field whose ``help`` documents it here, in ``--help`` and in the docs (a callable: its factory)."""
+    if callable(default):
+        return dataclasses.field(default_factory=default, metadata={"help": help, **metadata})
     if isinstance(default, list | tuple):
         return dataclasses.field(default_factory=lambda: tuple(default), metadata={"help": help, **metadata})
     return dataclasses.field(default=default, metadata={"help": help, **metadata})
@@ -70,7 +90,8 @@ class Hyperparameters:
                                       "(TD3: 0.5)")  # fmt: skip
     policy_delay: int = _field(1, "TD3's delayed updates (TD3: 2): the actor and the target networks change every "
                                "this many critic steps; 1: every step, as DDPG")  # fmt: skip
-    jit_compile: bool = _field(True, "compile the update and the policy with XLA")
+    jit_compile: bool = _field(default_jit_compile, "compile the update and the policy with XLA (the default "
+                               f"is False where the environment sets {JIT_COMPILE_VARIABLE}=0)")
     split_action_gradient: bool = _field(False, "speed: the critic's gradient at its action input as a product of "
                                          "its own, so the actor's step skips the rest of the joined input's "
                                          "gradient, which it does not use ((64 x 300) @ (300 x 401) with the "

@@ -41,6 +41,13 @@ class CountdownEnv(gym.Env):
         return self._obs(), -float(np.sum(np.square(action))), self.t >= self.terminate_after, False, {}
 
 
+@pytest.fixture(autouse=True)
+def xla_where_marked(request, monkeypatch):
+    """The suite's agents skip XLA unless asked (conftest.py); a test marked ``xla`` gets XLA's default back."""
+    if request.node.get_closest_marker("xla"):
+        monkeypatch.setenv("DDPG_TF_JIT_COMPILE", "1")
+
+
 @pytest.fixture
 def countdown_env():
     return CountdownEnv

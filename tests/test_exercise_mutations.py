@@ -559,6 +559,9 @@ def verdict_of(mutation: Mutation) -> str:
     return verdict_line(run_task(sources), mutation.task)
 
 
+# The checks run with a learner's defaults (XLA on: a check that tells a dropped jit_compile=False from the
+# default needs the default a learner has); their own agents pass jit_compile=False, so nothing compiles.
+@pytest.mark.xla
 @pytest.mark.parametrize("mutation", MUTATIONS, ids=lambda m: f"{m.exercise[:2]}-task{m.task}-{m.slip}")
 def test_a_wrong_answer_is_not_called_correct(mutation):
     line = verdict_of(mutation)
@@ -567,6 +570,7 @@ def test_a_wrong_answer_is_not_called_correct(mutation):
     assert "\x1b" not in line, f"no terminal escape codes in a verdict: {line!r}"
 
 
+@pytest.mark.xla
 @pytest.mark.parametrize("answer", EQUIVALENTS, ids=lambda m: f"{m.exercise[:2]}-task{m.task}-{m.slip}")
 def test_a_correct_answer_written_differently_is_called_correct(answer):
     line = verdict_of(answer)

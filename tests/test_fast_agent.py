@@ -14,6 +14,10 @@ from ddpg_tf import DDPGAgent, TD3Agent, train
 from ddpg_tf.algorithms.factory import agent_class, make_agent
 from ddpg_tf.fast import FastDDPGAgent, FastPrioritizedDDPGAgent, FastTD3Agent
 
+# Under XLA, as a learner's agents run: the fast agents' compiled programs, and the readable agents'
+# of every option set, are compiled here whatever the suite's default (conftest.py).
+pytestmark = pytest.mark.xla
+
 TD3 = {"twin_critics": True, "target_policy_noise": 0.2, "policy_delay": 2}
 OPTIONS = [{}, {"noise_type": "ou"}, TD3, {"prioritized_replay": True}, {"noise_type": "parameter"},
            {"critic_weight_decay": 0.01, "layer_norm": True}]  # fmt: skip

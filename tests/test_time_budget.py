@@ -2,6 +2,8 @@
 
 from types import SimpleNamespace
 
+import pytest
+
 from tools.time_budget import SUITE_SECONDS, TEST_SECONDS, summary
 from tools.time_budget import test_seconds as seconds_per_test
 
@@ -26,3 +28,43 @@ def test_the_report_sums_test_time_by_file_largest_first():
     lines = summary(10.0, seconds, workers=1)
     assert lines[-3:] == ["     5.0 s     1 tests  nb/b.ipynb", "     3.0 s     2 tests  tests/a.py",
                           "     0.5 s     1 tests  tests/c.py"]  # fmt: skip
+
+
+# Where XLA compiles: the suite's largest cost is compiling, so it compiles only where that is what a test checks.
+XLA_MARKED = {"tests/test_fast_agent.py", "tests/test_exercise_mutations.py", "tests/test_time_budget.py"}
+
+
+def test_the_suite_compiles_with_xla_only_in_the_tests_marked_for_it():
+    """A cheap guard against the compile time creeping back: a new ``pytest.mark.xla`` needs this list changed."""
+    import ast
+    from pathlib import Path
+
+    from ddpg_tf.hyperparameters import Hyperparameters
+
+    root = Path(__file__).resolve().parent.parent
+    marked = set()
+    for path in sorted((root / "tests").glob("test_*.py")):
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.Attribute) and node.attr == "xla" and ast.unparse(node) == "pytest.mark.xla":
+                marked.add(path.relative_to(root).as_posix())
+    assert marked == XLA_MARKED
+    assert Hyperparameters().jit_compile is False  # conftest.py's default, here in an unmarked test
+
+
+@pytest.mark.xla
+def test_a_test_marked_xla_gets_a_learners_default():
+    from ddpg_tf.hyperparameters import Hyperparameters
+
+    assert Hyperparameters().jit_compile is True
+
+
+def test_the_default_of_jit_compile_comes_from_the_environment(monkeypatch):
+    from ddpg_tf.hyperparameters import JIT_COMPILE_VARIABLE, Hyperparameters
+
+    monkeypatch.delenv(JIT_COMPILE_VARIABLE)
+    assert Hyperparameters().jit_compile is True  # a learner's default: no variable set
+    monkeypatch.setenv(JIT_COMPILE_VARIABLE, "0")
+    assert Hyperparameters().jit_compile is False and Hyperparameters(jit_compile=True).jit_compile is True
+    monkeypatch.setenv(JIT_COMPILE_VARIABLE, "false")
+    with pytest.raises(ValueError, match="DDPG_TF_JIT_COMPILE must be 0 or 1, got 'false'"):
+        Hyperparameters()
