@@ -61,12 +61,17 @@ def test_train_never_acts_with_weights_older_than_the_last_update(countdown_env,
     assert len(set(taken)) > 5  # new copies were taken as the weights changed
 
 
+@pytest.mark.xla  # a long run: XLA's compiled steps repay their compile time
 @pytest.mark.parametrize("agent_class, learns",
                          [(FastDDPGAgent, True), (with_flipped_actor_loss(FastDDPGAgent), False)],
                          ids=["intact", "broken-update"])  # fmt: skip
 def test_update_every_n_still_learns_pendulum_quickly(agent_class, learns):
-    """20 episodes, 50 updates every 50 steps; the broken update (reversed actor gradient) must fail."""
+    """30 episodes, 50 updates every 50 steps; the broken update (reversed actor gradient) must fail.
+
+    Networks of 64 and 64 units, as in test_training's learning test; seeds 1 and 2 pass too, and
+    at 20 episodes these networks have not learnt yet on every seed.
+    """
     env = gym.make("Pendulum-v1")
-    agent = agent_class.from_env(env, seed=0)
-    history = train(agent, env, num_episodes=20, seed=0, update_every=50, verbose=False)
+    agent = agent_class.from_env(env, seed=0, hidden_units=(64, 64))
+    history = train(agent, env, num_episodes=30, seed=0, update_every=50, verbose=False)
     assert (np.mean(history[-5:]) > np.mean(history[:5]) + 500) == learns

@@ -31,7 +31,8 @@ def test_the_report_sums_test_time_by_file_largest_first():
 
 
 # Where XLA compiles: the suite's largest cost is compiling, so it compiles only where that is what a test checks.
-XLA_MARKED = {"tests/test_fast_agent.py", "tests/test_exercise_mutations.py", "tests/test_time_budget.py"}
+XLA_MARKED = {"tests/test_fast_agent.py", "tests/test_exercise_mutations.py", "tests/test_time_budget.py",
+              "tests/test_training.py", "tests/test_policy_snapshot.py"}
 
 
 def test_the_suite_compiles_with_xla_only_in_the_tests_marked_for_it():

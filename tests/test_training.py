@@ -61,16 +61,20 @@ def test_moving_average_matches_the_progress_line():
     np.testing.assert_allclose(moving_average(values, 10)[[0, 9, 24]], [0.0, 4.5, np.mean(values[15:25])])
 
 
+@pytest.mark.xla  # a long run: XLA's compiled steps repay their compile time
 @pytest.mark.parametrize("agent_class, learns", [(DDPGAgent, True), (with_flipped_actor_loss(DDPGAgent), False)],
                          ids=["intact", "broken-update"])  # fmt: skip
 def test_short_pendulum_run_learns(agent_class, learns):
-    """30 episodes with the tutorial's settings: the pendulum goes from flailing to balancing.
+    """30 episodes in the tutorial's rhythm and settings: the pendulum goes from flailing to balancing.
 
-    The broken update is the check's own mutation test: the same run with the actor's gradient
-    reversed must fail both criteria, or they would pass whatever the update did.
+    The networks have 64 and 64 units instead of 400 and 300: the test is about the algorithm
+    learning, not capacity, and the run costs a third. Seeds 1 and 2 pass too, with margin on both
+    criteria; at 20 episodes seed 0 fails the test criterion. The broken update is the check's own
+    mutation test: the same run with the actor's gradient reversed must fail both criteria, or they
+    would pass whatever the update did.
     """
     env = gym.make("Pendulum-v1")
-    agent = agent_class.from_env(env, seed=0)
+    agent = agent_class.from_env(env, seed=0, hidden_units=(64, 64))
     history = train(agent, env, num_episodes=30, seed=0, verbose=False)
     test_rewards = test_agent(agent, env, episodes=5, seed=100, verbose=False)
     assert (np.mean(history[-5:]) > np.mean(history[:5]) + 500) == learns
