@@ -73,21 +73,28 @@ def load_or_run(path: Path, settings: Mapping[str, Any], keys: Sequence[str], ru
 
     A notebook's long comparison then runs once: reopening the notebook, or re-running
     it after a text edit, reads the saved runs (and says so) instead of training again.
+    Each run is saved as it finishes, so an interrupted comparison (a kernel stopped, a
+    cell's time limit) goes on from the runs it had finished.
     """
+    runs: dict[str, dict] = {}
+    earlier_seconds = 0.0
     if path.is_file() and not is_quick():
         saved = json.loads(path.read_text())
-        if saved["settings"] == json.loads(json.dumps(settings)) and set(saved["runs"]) == set(keys):
-            print(f"reusing {path}: same settings, trained in {saved['total_seconds']:.0f} s")
-            for key in keys:
-                report(key, saved["runs"][key])
-            return saved["runs"]
-    runs: dict[str, dict] = {}
-    start = time.perf_counter()
+        if saved["settings"] == json.loads(json.dumps(settings)):
+            runs = {key: run for key, run in saved["runs"].items() if key in keys}
+            earlier_seconds = saved["total_seconds"]
+    if len(runs) == len(keys):
+        print(f"reusing {path}: same settings, trained in {earlier_seconds:.0f} s")
+    elif runs:
+        print(f"going on from {path}: {len(runs)} of {len(keys)} runs saved, {earlier_seconds:.0f} s of training")
+    start, total = time.perf_counter(), None
     for key in keys:
-        runs[key] = run_one(key)
+        if key not in runs:
+            runs[key] = run_one(key)
+            path.parent.mkdir(parents=True, exist_ok=True)
+            total = earlier_seconds + time.perf_counter() - start
+            path.write_text(json.dumps({"settings": settings, "runs": runs, "total_seconds": total}))
         report(key, runs[key])
-    total = time.perf_counter() - start
-    print(f"all {len(keys)} runs: {total:.0f} s")
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(json.dumps({"settings": settings, "runs": runs, "total_seconds": total}))
-    return runs
+    if total is not None:
+        print(f"all {len(keys)} runs: {total:.0f} s")
+    return {key: runs[key] for key in keys}
