@@ -180,7 +180,7 @@ for task in TASKS:
     for variant in VARIANTS:
         chosen = [runs[f"{task}|{variant}|{seed}"] for seed in SEEDS]
         means = np.array([np.mean(r["test"]) for r in chosen])
-        print(f"  {variant:31s}: median {np.median(means):7.1f}, mean {means.mean():8.1f} ± {means.std():5.1f} | "
+        print(f"  {variant:31s}: median {np.median(means):7.1f}, mean {means.mean():8.1f} ± {means.std(ddof=1):5.1f} | "
               f"{', '.join(f'{m:.1f}' for m in means)} | {np.mean([r['seconds'] for r in chosen]):.0f} s/run")
 
 # %% [markdown]
@@ -201,8 +201,8 @@ for variant in VARIANTS:
 
 # %% [markdown]
 # At its first evaluation seed 4 scored the same five returns under all three settings
-# (their mean is the flat purple line of the Pendulum panels); under the default it never
-# scored anything else, while under the paper's output layers and under weight decay it
+# (their mean is the flat purple line of the Pendulum panels); under the default and under
+# weight decay it never scored anything else, while under the paper's output layers it
 # later moved (the counts of distinct means above). Identical returns from different
 # networks mean identical actions. Training seed 4 (and seed 0 beside it) again for the
 # steps before that first evaluation, with the same settings as the runs above, shows what
@@ -227,9 +227,10 @@ for variant, options in EARLY_VARIANTS.items():
 # %% [markdown]
 # ## 5. What the runs show
 #
-# Each run ran alone on a 2-core AMD EPYC (the tables above give each run's training
-# time). Five seeds are enough to see a large effect and too few to rank settings that
-# differ by less than their seed spread. Below, ± is the seeds' mean ± the population std
+# Each run ran on one TensorFlow thread on one core of a 2-core AMD EPYC, while another
+# notebook trained on the other core (the tables above give each run's training time,
+# measured so). Five seeds are enough to see a large effect and too few to rank settings that
+# differ by less than their seed spread. Below, ± is the seeds' mean ± the sample std
 # of their five test means, as in the table.
 #
 # **Before training**, the paper's output layers do what the paper says: the untrained
@@ -239,14 +240,15 @@ for variant, options in EARLY_VARIANTS.items():
 # %% [markdown]
 # ### On Pendulum the three settings learn alike where nothing held them back
 #
-# Twelve of the fifteen runs end close together, and the three medians lie within
-# a few points of one another (the table above). The settings differ in the three failures,
-# and five seeds cannot say whether that is chance. Seed 4 never learned under the default;
-# with the paper's output layers it was stuck for its first few thousand steps,
-# then learned, so all five seeds learned. With weight decay both failing seeds stayed stuck
-# for longer; then seed 4 learned, less well, and seed 3 only half (each seed's return is
-# printed above). The means of the table are dominated by these failures (the default's
-# -376.0 ± 486.6); the medians are not.
+# Eleven of the fifteen runs test between -110.7 and -148.9, and the three medians lie
+# within 12 points of one another (the table above). The settings differ in their
+# failures, and five seeds cannot say whether that is chance. Seed 4 never learned under
+# the default; with the paper's output layers it was stuck for its first few thousand
+# steps, then learned, so all five seeds learned (seed 1 tests lower, at -280.9, from the
+# test's start states, though its evaluations reached the others'). With weight decay
+# seed 4 never learned, and seed 3 stayed stuck until about 15 000 steps, then got part of
+# the way. The means of the table are dominated by these failures (the default's
+# -371.1 ± 546.6); the medians are not.
 
 # %% [markdown]
 # ### Seed 4's failure is an actor pinned at the bound
@@ -263,8 +265,8 @@ for variant, options in EARLY_VARIANTS.items():
 # ### On Reacher the weight decay hurts
 #
 # The paper's output layers change nothing measurable (the table above), and **the
-# critic's weight decay hurts on every seed**: its mean test return, -8.2, is nearly twice
-# as far below zero as the default's -4.2, its best seed is below the default's worst, and its median
+# critic's weight decay hurts on every seed**: its mean test return, -8.0, is nearly twice
+# as far below zero as the default's -4.3, its best seed is below the default's worst, and its median
 # evaluation curve barely rises, where the default's climbs (the figure above). A
 # reading we did not test: the penalty is the same whatever the rewards' scale (section 1
 # prints its size on the untrained critic), while Reacher's rewards are small (a few points
