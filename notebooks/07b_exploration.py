@@ -325,29 +325,29 @@ for task in TASKS:
 # warm-up (the zoomed second halves). With warm-up the three lines start from one point:
 # during the 2 000 warm-up steps the actions are uniform random whatever the noise, so the
 # three runs of a seed fill the same replay buffer and make the same updates until the
-# warm-up ends. On the mountain car the flat lines at 0 are Gaussian noise, the control
-# (red, dashed, on top) and, with warm-up, no noise, all on top of one another; without
-# warm-up no noise's lower flat line is the mean of one seed at -99.9 and two standing still.
-# Only OU's band ever rises above 0, and its mean wanders because its seeds reach the flag at
-# different times or not at all.
+# warm-up ends. On the mountain car the flat line at 0 is Gaussian noise, with warm-up
+# also no noise and the control (red, dashed), all on top of one another; without warm-up
+# no noise and the control share the lower flat line at -33.3, each the mean of one seed at
+# -99.9 and two standing still. Only OU's band ever rises above 0, and its mean climbs in
+# steps because its seeds reach the flag at different times.
 
 # %% [markdown]
 # ## 5. Final test returns
 #
 # The noise-free test episodes of each seed after training, from start states no run
-# trained on; the seeds' mean ± the population standard deviation of their means (± below
+# trained on; the seeds' mean ± the sample standard deviation of their means (± below
 # means the same), each seed's mean, and the training time per run.
 
 # %%
 for task in TASKS:
     print(f"{task} ({TASKS[task]['steps']:,} steps per run)")
-    print(f"  {'noise':18s} | {'warm-up':10s} | test return, mean ± std | per seed {'':13s} | training s/run")
+    print(f"  {'noise':18s} | {'warm-up':10s} | test return, mean ± sample std | per seed {'':13s} | training s/run")
     for noise in noises_for(task):
         for warmup in WARMUPS:
             chosen = [runs[f"{task}|{noise}|{warmup}|{seed}"] for seed in SEEDS]
             means = np.array([np.mean(r["test"]) for r in chosen])
             per_seed = ", ".join(f"{m:.1f}" for m in means)
-            print(f"  {noise:18s} | {warmup:10s} | {means.mean():8.1f} ± {means.std():5.1f}{'':8s} | "
+            print(f"  {noise:18s} | {warmup:10s} | {means.mean():8.1f} ± {means.std(ddof=1):5.1f}{'':14s} | "
                   f"{per_seed:21s} | {np.mean([r['seconds'] for r in chosen]):.0f}")
 
 # %% [markdown]
@@ -406,20 +406,24 @@ if "no warm-up" in WARMUPS:
 # %% [markdown]
 # ## 6. What the runs show
 #
-# From the runs above (one run at a time, alone on an AMD EPYC; the
-# tables above give each run's training time), the two tasks give opposite answers.
+# From the runs above (each on one TensorFlow thread on one core of a 2-core AMD EPYC: the
+# first 25 one at a time beside another notebook's training, the last 17 two at a time, one
+# per core; the tables give each run's training time, measured so), the two tasks give
+# opposite answers.
 
 # %% [markdown]
 # ### On the mountain car, only OU noise ever reached the flag
 #
-# And only on half of its runs: two seeds without warm-up and one with (the table above).
+# In its evaluations it got there on five of its six runs, and its test episodes end at
+# the flag on four: all three seeds without warm-up, one of three with (the table above).
 # Gaussian noise never did, on any seed, with or without warm-up: all six runs test at about
 # 0, a car that has learned to stand still, since every push $a$ costs $0.1\,a^2$ and it
 # never saw the +100.
 #
 # **Not because OU's noise is larger.** Over an episode OU at $\sigma = 0.5$ has an RMS of
 # 0.755 (section 1), half as large again as the Gaussian's 0.5. The control, Gaussian noise
-# with $\sigma = 0.76$, is as large as OU, and its six runs stand still too.
+# with $\sigma = 0.76$, is as large as OU, and none of its six runs reached the flag
+# either (five stand still, one pushes at full force).
 # What OU has and the Gaussian lacks is persistence: hundreds of steps on one side of
 # zero, a push held long enough to rock the car up the slopes, where pushes that change
 # direction every step cancel out.
@@ -428,32 +432,34 @@ if "no warm-up" in WARMUPS:
 # at full force all episode; the other five runs stand still.
 
 # %% [markdown]
-# ### OU is unreliable here, and the warm-up did not steady it
+# ### OU got there on every seed without warm-up, on one with it
 #
-# Without warm-up one seed reached the flag early, at 10 113 steps, and mostly stayed
-# there, another got there only late in training, and seed 2 never: it tests at -99.9, the
-# cost of pushing at full force for a whole episode without arriving. With the random
-# warm-up only one seed got there, about halfway through training (the lines printed above give
-# each seed's first arrival and how often it fell back). One seed of three against two of
-# three is what three seeds cannot tell apart: these runs cannot say whether warm-up helps
-# OU on this task.
+# Without warm-up seed 2 reached the flag at 15 412 steps and never fell back; seeds 1
+# and 0 got there only late, after 40 000 steps; all three test at about 93. With the
+# random warm-up seed 0 never got there, seed 1 did and stayed, and seed 2 got there, fell
+# back twice, and tests at -99.9, the cost of pushing at full force for a whole episode
+# without arriving (the lines printed above give each seed's first arrival and how often it
+# fell back). Three of three against one of three is what three seeds cannot tell from
+# chance: these runs suggest that the random warm-up does not help OU here, and cannot
+# settle it.
 #
 # **The same seeds on another CPU.** OU without warm-up is the README's MountainCar
-# benchmark, same settings and seeds, which was run on an Intel machine: there seed 2 fails
-# as it does here, and the other two reach the flag with other returns (the last line
-# printed above). A seed takes another path on another CPU (the README's "Which digits you
-# will see"); which seeds reach the flag, and when, is as much a matter of that path as of
-# the settings.
+# benchmark, same settings and seeds, which was run on an Intel machine: there seed 2 fails,
+# where here it was the first to arrive, and the other two reach the flag with other
+# returns (the last line printed above). A seed takes another path on another CPU or thread
+# count (the README's "Which digits you will see"); which seeds reach the flag, and when,
+# is as much a matter of that path as of the settings.
 
 # %% [markdown]
 # ### On Pendulum, exploration barely matters
 #
-# All six settings end within the seeds' spread (the table above; ± is the population
-# standard deviation of the seeds' means). OU noise cost nothing measurable here
-# (-132.5 against Gaussian's -132.4), nor did it help: Pendulum's reward is dense, every
+# All six settings end within the seeds' spread (the table above; ± is the sample
+# standard deviation of the seeds' means). OU noise cost nothing measurable here (with
+# warm-up -123.2 against Gaussian's -123.4; without, -134.1 against -124.7, inside the
+# seeds' spread), nor did it help: Pendulum's reward is dense, every
 # state says how far from upright the pendulum is, and even the actor's own changing
 # actions explore enough (notebook 07 found the same without noise). The warm-up's effect
-# is the most consistent one: it raised the test return on 8 of the 9 (noise, seed) pairs,
+# is the most consistent one: it raised the test return on 7 of the 9 (noise, seed) pairs,
 # and at its end the agents already evaluated far above eight of the nine runs without
 # it (the lines printed above). With three
 # seeds per setting, and spreads as large as the differences, that is a tendency, not a
