@@ -45,7 +45,9 @@ class CountdownEnv(gym.Env):
 def xla_where_marked(request, monkeypatch):
     """The suite's agents skip XLA unless asked (conftest.py); a test marked ``xla`` gets XLA's default back."""
     if request.node.get_closest_marker("xla"):
-        monkeypatch.setenv("DDPG_TF_JIT_COMPILE", "1")
+        from ddpg_tf.hyperparameters import JIT_COMPILE_VARIABLE
+
+        monkeypatch.setenv(JIT_COMPILE_VARIABLE, "1")
 
 
 @pytest.fixture
