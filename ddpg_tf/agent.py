@@ -295,14 +295,23 @@ class DDPGAgent(Persistence):
         soft_update(self.target_critic, self.critic, self._tau)
 
     def train_steps(self, batches: Batch) -> Losses:
-        """``train_step`` on each batch in turn (fields shaped ``(steps, batch, width)``); the mean losses."""
+        """``train_step`` on each batch in turn (fields shaped ``(steps, batch, width)``); the mean losses.
+
+        The loop is an explicit ``tf.while_loop``, traced the same with or without AutoGraph. A
+        ``for i in tf.range(...)`` loop needs AutoGraph to rewrite it; in a notebook kernel under the
+        tests AutoGraph once left this method as written, and tracing stopped at "Iterating over a
+        symbolic tf.Tensor is not allowed".
+        """
         steps = tf.shape(batches.states)[0]
-        critic_sum, actor_sum, actor_steps = tf.constant(0.0), tf.constant(0.0), tf.constant(0.0)
-        for i in tf.range(steps):
+
+        def one_step(i, critic_sum, actor_sum, actor_steps):
             losses = self.train_step(Batch(*(field[i] for field in batches)))
-            critic_sum += losses.critic
-            actor_sum += losses.actor  # 0 where TD3's delay skipped the actor
-            actor_steps += losses.actor_steps
+            # actor 0 where TD3's delay skipped the actor
+            return i + 1, critic_sum + losses.critic, actor_sum + losses.actor, actor_steps + losses.actor_steps
+
+        zero = tf.constant(0.0)
+        _, critic_sum, actor_sum, actor_steps = tf.while_loop(lambda i, *sums: i < steps, one_step,
+                                                              (tf.constant(0), zero, zero, zero))  # fmt: skip
         return Losses(critic_sum / tf.cast(steps, tf.float32), actor_sum / tf.maximum(actor_steps, 1.0), actor_steps)
 
     def unpack(self, rows: tf.Tensor) -> Batch:

@@ -111,6 +111,32 @@ def test_update_of_n_steps_in_one_call_equals_n_single_updates_and_reports_their
     assert len({round(critic, 6) for critic, _ in steps}) > 1  # the steps' losses differ, so the mean is a real one
 
 
+@pytest.mark.parametrize("prioritized", [False, True], ids=["uniform", "prioritized"])
+def test_the_update_loop_traces_without_autograph(prioritized):
+    """The loop over steps must not need AutoGraph: in a notebook kernel under the tests AutoGraph once
+    left ``train_steps`` unconverted, and its ``for i in tf.range(steps)`` stopped the trace."""
+    import tensorflow as tf
+    from helpers import agent_with_transitions
+
+    from ddpg_tf.algorithms.prioritized_replay import WeightedBatch
+
+    traced, eager = (agent_with_transitions(100, prioritized_replay=prioritized) for _ in range(2))
+    batches = traced.buffer.sample_batches(3, 32)
+    if prioritized:
+        weights = np.full((3, 32, 1), 0.5, np.float32)
+        call = lambda agent, rows, w: agent.weighted_train_steps(WeightedBatch(*agent.unpack(rows), w))  # noqa: E731
+        args = (batches.packed(), weights)
+    else:
+        call = lambda agent, rows: agent.train_steps(agent.unpack(rows))  # noqa: E731
+        args = (batches.packed(),)
+    without_autograph = tf.function(lambda *a: call(traced, *a), autograph=False)(*args)
+    for a, b in zip(tf.nest.flatten(without_autograph), tf.nest.flatten(call(eager, *args)), strict=True):
+        np.testing.assert_allclose(a, b, rtol=1e-5, atol=1e-6)
+    for a, b in zip(all_weights(traced), all_weights(eager), strict=True):
+        np.testing.assert_allclose(a, b, rtol=1e-5, atol=1e-6)
+    assert float(without_autograph[0][2] if prioritized else without_autograph[2]) == 3  # three actor steps
+
+
 def test_noise_decays_per_episode_to_a_floor():
     agent = DDPGAgent(3, 1, 2.0, hidden_units=(4,), noise_stddev=0.4, noise_decay=0.5, min_noise_stddev=0.15)
     agent.end_episode()

@@ -212,14 +212,17 @@ class PrioritizedReplay:
     def weighted_train_steps(self, batches: WeightedBatch) -> tuple[Losses, tf.Tensor]:
         """``train_step`` on each weighted batch in turn; the mean losses and every sample's TD error."""
         steps = tf.shape(batches.states)[0]
-        critic_sum, actor_sum, actor_steps = tf.constant(0.0), tf.constant(0.0), tf.constant(0.0)
-        td_errors = tf.TensorArray(tf.float32, size=steps)
-        for i in tf.range(steps):
+
+        def one_step(i, critic_sum, actor_sum, actor_steps, td_errors):  # a tf.while_loop, as in train_steps
             losses = self.train_step(WeightedBatch(*(field[i] for field in batches)))
             td_errors = td_errors.write(i, self._step_td_errors[:, 0])  # set by critic_loss in this same step
-            critic_sum += losses.critic
-            actor_sum += losses.actor
-            actor_steps += losses.actor_steps
+            sums = critic_sum + losses.critic, actor_sum + losses.actor, actor_steps + losses.actor_steps
+            return i + 1, *sums, td_errors
+
+        zero = tf.constant(0.0)
+        _, critic_sum, actor_sum, actor_steps, td_errors = tf.while_loop(
+            lambda i, *carried: i < steps, one_step,
+            (tf.constant(0), zero, zero, zero, tf.TensorArray(tf.float32, size=steps)))
         mean = Losses(critic_sum / tf.cast(steps, tf.float32), actor_sum / tf.maximum(actor_steps, 1.0), actor_steps)
         return mean, td_errors.stack()
 
