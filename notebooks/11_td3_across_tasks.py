@@ -683,11 +683,14 @@ plt.show()
 # has three runs: their IQM, 119.5, sits below our default runs' 146.1, and the probability
 # that one of them tests above one of ours is 0.47 with an interval from 0.00 to 0.87. Three
 # runs rank nothing, but they show no lift toward the zoo's 230.2. Stable-Baselines3's own
-# DDPG has three runs bootstrapping cut-offs as ours do and two storing them as terminal as
-# the zoo's SB3 1.0 did, all inside the range of our five (the table's two SB3 rows); one of
-# them, like our seed 4, tests level with the zoo's figure. So the answer on LunarLander, from these runs: neither the zoo's handling of
-# cut-offs nor our implementation explains its figure; one run's good final policy does, as
-# its own agent showed above. On BipedalWalker our one such run tests at −116.9 and trained
+# DDPG has three runs each way, bootstrapping cut-offs as ours do and storing them as
+# terminal as the zoo's SB3 1.0 did, all six inside the range of our five (the table's two
+# SB3 rows); one of them, like our seed 4, tests level with the zoo's figure. The three
+# stored the zoo's way also trained as the zoo's run did (`benchmarks/README.md` sets their
+# last 300 training episodes beside its): what they lack is its final policy. So the answer
+# on LunarLander, from these runs: neither the zoo's handling of cut-offs nor our
+# implementation explains its figure; one run's good final policy does, as its own agent
+# showed above. On BipedalWalker our one such run tests at −116.9 and trained
 # like our other runs, not like the zoo's: none of the differences tested explains that gap
 # yet. The minutes are no speed comparison: the runs marked contended shared their core with
 # other work.
@@ -711,7 +714,7 @@ plt.show()
 #   scores its figure on our test, and its training looked like ours. On BipedalWalker the
 #   zoo's run trained better than ours until the end. Storing cut-offs as terminal, the
 #   zoo's way, explained neither: three runs on LunarLander and one on BipedalWalker tested
-#   like ours, and so did Stable-Baselines3's own DDPG on LunarLander, both ways. On
+#   like ours, and so did Stable-Baselines3's own DDPG on LunarLander, three runs each way. On
 #   BipedalWalker the other differences are still open.
 #
 # The lesson reaches past DDPG and TD3: a final test is one point on a curve that swings, so
