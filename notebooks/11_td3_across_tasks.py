@@ -611,7 +611,7 @@ display(Markdown(zoo_agent.table(ZOO_AGENTS)))
 
 # %% [markdown]
 # On BipedalWalker the zoo's run trained better than ours until the end: its last 300
-# training episodes average 16.9, ours −132.4 to −69.4. Its last evaluation, 293.1, is also
+# training episodes average 16.9, our default runs' −132.4 to −69.4. Its last evaluation, 293.1, is also
 # the highest of its run, so its published figure tests the policy at its best moment. The
 # figure below draws each evaluation curve; a single final test is one point on it.
 
@@ -690,10 +690,17 @@ plt.show()
 # last 300 training episodes beside its): what they lack is its final policy. So the answer
 # on LunarLander, from these runs: neither the zoo's handling of cut-offs nor our
 # implementation explains its figure; one run's good final policy does, as its own agent
-# showed above. On BipedalWalker our one such run tests at −116.9 and trained
-# like our other runs, not like the zoo's: none of the differences tested explains that gap
-# yet. The minutes are no speed comparison: the runs marked contended shared their core with
-# other work.
+# showed above.
+
+# %% [markdown]
+# **And on BipedalWalker.** Our two runs storing cut-offs as terminal part. Seed 0 tests at
+# −116.9 and trained like our default runs. Seed 1 tests at 183.5, beside the zoo's 197.5; it
+# trained better than our default runs and below the zoo's run (its last 300 training
+# episodes average −24.6, the training table above), and its last evaluation is the best of
+# its final stretch: like the zoo's run, a policy caught at its best. Two runs against three
+# rank nothing (the interval for $P$ runs from 0.33 to 1.00): one of two walking where none
+# of three did is a lead for the zoo's handling of cut-offs, not yet a finding. The minutes
+# are no speed comparison: the runs marked contended shared their core with other work.
 
 # %% [markdown]
 # ## 8. What this chapter concludes
@@ -713,9 +720,11 @@ plt.show()
 # - **The zoo's DDPG.** On LunarLander its figure is one good draw: the zoo's own agent
 #   scores its figure on our test, and its training looked like ours. On BipedalWalker the
 #   zoo's run trained better than ours until the end. Storing cut-offs as terminal, the
-#   zoo's way, explained neither: three runs on LunarLander and one on BipedalWalker tested
-#   like ours, and so did Stable-Baselines3's own DDPG on LunarLander, three runs each way. On
-#   BipedalWalker the other differences are still open.
+#   zoo's way, does not explain LunarLander's figure: three runs of ours tested like ours,
+#   and so did Stable-Baselines3's own DDPG, three runs each way. On BipedalWalker it may
+#   explain part of the gap: of two runs of ours stored that way one walks (183.5, beside
+#   the zoo's 197.5) and one does not, where none of our three default runs walks; more
+#   seeds will tell.
 #
 # The lesson reaches past DDPG and TD3: a final test is one point on a curve that swings, so
 # algorithms are compared on several seeds, with intervals that say how far the seeds
