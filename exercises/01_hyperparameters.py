@@ -69,14 +69,15 @@ def final_test_return(hyperparameters: dict, seed: int, episodes: int = EPISODES
 
 # %%
 def check_final_test_return():
-    # jit_compile=False: no XLA compilation, so these short runs start about three times faster.
-    changed = {"actor_lr": 0.01, "noise_stddev": 0.5, "jit_compile": False}
+    # no XLA compilation and small networks: a quick run (the tutorial's 400 and 300 units make it three times longer)
+    changed = {"actor_lr": 0.01, "noise_stddev": 0.5, "jit_compile": False, "hidden_units": (32,)}
     with runs_recorded() as run:  # the agents built and every episode run (reset seeds, actions) in the call
         first = final_test_return(changed, seed=3, episodes=2)
     assert isinstance(first, float), f"return a float (float(np.mean(...))), got {type(first).__name__}"
     assert run.agents, "final_test_return should build its own fresh agent, DDPGAgent.from_env(...)"
     agent = run.agents[-1]
     got = {name: agent.hyperparameters[name] for name in changed}
+    got = {name: tuple(v) if isinstance(v, (list, tuple)) else v for name, v in got.items()}  # [32] is (32,)
     assert got == changed, (
         f"final_test_return({changed}, ...) built an agent with {got}: pass the hyperparameters to the "
         "agent, all of them, DDPGAgent.from_env(env, seed=seed, **hyperparameters)"

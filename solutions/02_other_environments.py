@@ -357,9 +357,9 @@ def changed_settings(env_id: str) -> tuple[dict, int]:
 
 
 RUNS = {
-    "MountainCarContinuous-v0": ({}, budget(50_000, 300)),
-    "LunarLander-v3": ({"continuous": True}, budget(60_000, 300)),
-    "BipedalWalker-v3": ({}, budget(60_000, 300)),
+    "MountainCarContinuous-v0": ({}, budget(50_000, 150)),
+    "LunarLander-v3": ({"continuous": True}, budget(60_000, 150)),
+    "BipedalWalker-v3": ({}, budget(60_000, 150)),
 }
 results = {}
 if ok_task2 and ok_task3:

@@ -18,12 +18,10 @@ from __future__ import annotations
 
 import contextlib
 import io
-import os
 from dataclasses import dataclass
 from pathlib import Path
 
 import jupytext
-import nbclient
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -530,9 +528,9 @@ def task_sources(exercise: str, task: int) -> list[str]:
     return [imports, *wanted]
 
 
-def run_task(sources: list[str]) -> str:
+def run_task(sources: list[str], names: dict | None = None) -> str:
     """Execute the cells in one namespace, as the kernel would, and return what they printed."""
-    namespace: dict = {"__name__": "__main__"}
+    namespace: dict = {"__name__": "__main__", **(names or {})}
     printed = io.StringIO()
     with contextlib.redirect_stdout(printed):
         for source in sources:
@@ -588,27 +586,29 @@ def test_every_task_has_at_least_three_wrong_answers():
 
 @pytest.mark.parametrize("exercise", sorted(WHOLE_RUN))
 def test_the_notebook_runs_to_the_end_with_a_wrong_answer(exercise, tmp_path, monkeypatch):
-    # the kernel imports this checkout's ddpg_tf, not another one an editable install points to
-    monkeypatch.setenv("PYTHONPATH", os.pathsep.join(filter(None, [str(ROOT), os.environ.get("PYTHONPATH")])))
+    """Every cell of the exercise, in order, in one namespace as a kernel runs them (in this process: a kernel
+    would add its start and TensorFlow's import to the cells' own work; the exercises' nbval runs start kernels)."""
+    monkeypatch.chdir(tmp_path)  # where the notebook would write its files
     mutation = next(m for m in MUTATIONS if m.exercise == exercise and m.slip == WHOLE_RUN[exercise])
     notebook = jupytext.read(SOLUTIONS / f"{exercise}.py")
-    notebook.cells = [cell for cell in notebook.cells if "solution" not in cell.metadata.get("tags", [])]
-    holding = [cell for cell in notebook.cells if cell.cell_type == "code" and mutation.old in cell.source
-               and "def check_" not in cell.source]  # fmt: skip
+    cells = [cell.source for cell in notebook.cells
+             if cell.cell_type == "code" and "solution" not in cell.metadata.get("tags", [])]  # fmt: skip
+    holding = [i for i, source in enumerate(cells) if mutation.old in source and "def check_" not in source]
     assert len(holding) == 1
-    holding[0].source = mutate(holding[0].source, mutation.old, mutation.new)
-    client = nbclient.NotebookClient(notebook, timeout=300, kernel_name="python3",
-                                     resources={"metadata": {"path": str(tmp_path)}})  # fmt: skip
-    assert os.environ["DDPG_QUICK"] == "1"  # the kernel inherits the quick mode
-    client.execute()  # raises CellExecutionError if any cell fails
-    printed = "".join(output.get("text", "") for cell in notebook.cells if cell.cell_type == "code"
-                      for output in cell.outputs)  # fmt: skip
+    cells[holding[0]] = mutate(cells[holding[0]], mutation.old, mutation.new)
+    cells = ["\n".join(line for line in source.splitlines() if not line.lstrip().startswith("%"))
+             for source in cells]  # IPython's magics; the figures go to matplotlib's inline backend (conftest.py)
+    from IPython.display import display
+
+    try:
+        printed = run_task(cells, {"display": display})  # raises if any cell fails
+    finally:
+        import matplotlib.pyplot as plt
+
+        plt.close("all")
     assert f"[not right yet] Task {mutation.task}:" in printed
     others = {task for (name, task) in TASK_CELLS if name == exercise} - {mutation.task}
     for task in others:  # the untouched tasks still pass: the notebook, not only this test, judges fairly
         assert f"[correct] Task {task}:" in printed, printed
     if exercise != "03_improvements":  # 03's comparison uses the package's versions and never waits
         assert "wait" in printed, "the cells that use the wrong task should say they wait for it"
-    errors = [o for cell in notebook.cells if cell.cell_type == "code" for o in cell.outputs
-              if o.output_type == "error"]  # fmt: skip
-    assert not errors

@@ -11,7 +11,7 @@ import pytest
 from ddpg_tf.experiments.sweep import evaluate_config, plot_sweep, summarise, sweep, sweep_trials
 
 ROOT = Path(__file__).resolve().parent.parent
-TINY = {"episodes": 2, "test_episodes": 1, "update_every": 50}
+TINY = {"episodes": 1, "test_episodes": 1, "update_every": 50}  # it updates from step 100 on
 
 
 def test_trials_vary_one_hyperparameter_at_a_time_over_every_seed():
@@ -34,9 +34,10 @@ def test_bad_sweeps_are_refused_before_anything_trains(values, seeds, message):
 
 
 def test_the_changed_hyperparameter_reaches_the_agent_and_changes_the_result():
-    slow = evaluate_config({"actor_lr": 1e-6, "critic_lr": 1e-6}, seed=0, **TINY)
-    default = evaluate_config({}, seed=0, **TINY)
-    again = evaluate_config({}, seed=0, **TINY)
+    small = {"hidden_units": (16, 16)}  # the plumbing, not the networks' size, is tested
+    slow = evaluate_config({"actor_lr": 1e-6, "critic_lr": 1e-6, **small}, seed=0, **TINY)
+    default = evaluate_config(small, seed=0, **TINY)
+    again = evaluate_config(small, seed=0, **TINY)
     assert default == {**again, "train_seconds": default["train_seconds"]}  # a seed gives one result
     assert slow["final_return"] != default["final_return"]
 
@@ -44,7 +45,7 @@ def test_the_changed_hyperparameter_reaches_the_agent_and_changes_the_result():
 def test_sweep_records_and_summary():
     records = sweep({"tau": [0.005, 0.05]}, seeds=[0, 1], verbose=False, **TINY)
     assert [(r["value"], r["seed"]) for r in records] == [(0.005, 0), (0.005, 1), (0.05, 0), (0.05, 1)]
-    assert all(np.isfinite(r["final_return"]) and len(r["train_rewards"]) == 2 for r in records)
+    assert all(np.isfinite(r["final_return"]) and len(r["train_rewards"]) == 1 for r in records)
     rows = summarise(records)
     assert [(row["value"], row["seeds"]) for row in rows] == [(0.005, 2), (0.05, 2)]
     first = [r["final_return"] for r in records[:2]]

@@ -18,7 +18,7 @@ from ddpg_tf.experiments.sweep import evaluate_config
 from ddpg_tf.experiments.threads import intra_op_threads, schedulable_cpus, use_intra_op_threads
 
 ROOT = Path(__file__).resolve().parent.parent
-TINY = {"episodes": 2, "test_episodes": 1, "update_every": 50}
+TINY = {"episodes": 1, "test_episodes": 1, "update_every": 50}  # it updates from step 100 on
 
 CHILD = """
 import json, os, sys

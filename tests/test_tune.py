@@ -12,7 +12,7 @@ from ddpg_tf.experiments.threads import intra_op_threads
 
 ray = pytest.importorskip("ray", reason="Ray is the optional extra: pip install -r requirements-ray.txt")
 
-TINY = {"episodes": 2, "test_episodes": 1, "update_every": 50}
+TINY = {"episodes": 1, "test_episodes": 1, "update_every": 50}  # it updates from step 100 on
 
 
 def test_ray_tune_sweep_gives_the_local_sweeps_records(tmp_path):
