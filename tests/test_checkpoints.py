@@ -78,8 +78,9 @@ def test_damaged_checkpoint_is_a_clear_error(tmp_path, countdown_env, damage):
 
 def test_a_killed_training_process_resumes_and_loses_no_finished_episode(tmp_path):
     out = tmp_path / "run"
-    command = [sys.executable, "-m", "ddpg_tf", "train", "--episodes", "12", "--max-steps", "60", "--seed", "0",
-               "--checkpoint-every", "1", "--test-episodes", "0", "--out", str(out)]  # fmt: skip
+    command = [sys.executable, "-m", "ddpg_tf", "train", "--episodes", "20", "--max-steps", "60", "--seed", "0",
+               "--checkpoint-every", "1", "--test-episodes", "0", "--hidden-units", "32", "32",
+               "--out", str(out)]  # fmt: skip
     progress_file = out / "checkpoint" / "latest" / "progress.json"
     process = subprocess.Popen(command, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     deadline = time.time() + 240
@@ -91,19 +92,20 @@ def test_a_killed_training_process_resumes_and_loses_no_finished_episode(tmp_pat
     process.send_signal(signal.SIGKILL)
     process.wait()
     done_before = json.loads(progress_file.read_text())["rewards"]
-    assert 3 <= len(done_before) < 12
+    assert 3 <= len(done_before) < 20
 
     resumed = subprocess.run(command + ["--resume"], cwd=ROOT, capture_output=True, text=True, timeout=300)
     assert resumed.returncode == 0, resumed.stderr
     assert f"{len(done_before)} episodes done" in resumed.stdout
     rewards = json.loads((out / "results.json").read_text())["train_rewards"]
-    assert len(rewards) == 12 and rewards[: len(done_before)] == done_before
+    assert len(rewards) == 20 and rewards[: len(done_before)] == done_before
 
 
 def test_ctrl_c_saves_the_finished_episodes(tmp_path):
     out = tmp_path / "run"
     command = [sys.executable, "-m", "ddpg_tf", "train", "--episodes", "60", "--max-steps", "60", "--seed", "0",
-               "--checkpoint-every", "1000", "--test-episodes", "0", "--out", str(out)]  # fmt: skip
+               "--checkpoint-every", "1000", "--test-episodes", "0", "--hidden-units", "32", "32",
+               "--out", str(out)]  # fmt: skip
     # A shell that starts the test run in the background (`make test &`) hands every child
     # SIGINT ignored, and Python then keeps ignoring it (no KeyboardInterrupt): the run
     # would finish normally. The CLI's child gets the default disposition back, as it has
