@@ -3,8 +3,6 @@
 Each test here failed on the code before the fix it checks.
 """
 
-import subprocess
-import sys
 from pathlib import Path
 
 import gymnasium as gym
@@ -168,13 +166,14 @@ def test_resume_without_a_checkpoint_says_it_starts_a_new_run(capsys, tmp_path):
 
 
 # --- 5. hyperparameters from one definition ---
-def test_train_help_lists_every_hyperparameter_with_its_default():
-    result = subprocess.run([sys.executable, "-m", "ddpg_tf", "train", "--help"], cwd=ROOT, capture_output=True,
-                            text=True, timeout=120, env={"COLUMNS": "400", **__import__("os").environ})  # fmt: skip
-    assert result.returncode == 0, result.stderr
+def test_train_help_lists_every_hyperparameter_with_its_default(capsys, monkeypatch):
+    monkeypatch.setenv("COLUMNS", "400")  # argparse wraps the help at the terminal's width
+    with pytest.raises(SystemExit) as exit_status:
+        main(["train", "--help"])
+    assert exit_status.value.code == 0
     lines: dict[str, str] = {}  # each option's whole entry, its wrapped help lines joined
     flag = None
-    for line in result.stdout.splitlines():
+    for line in capsys.readouterr().out.splitlines():
         if line.startswith("  -"):
             flag = line.split()[0].split(",")[0]
             lines[flag] = line

@@ -64,9 +64,14 @@ def test_command_line_sweep_writes_records_and_plot(tmp_path):
     assert "| noise_stddev | 0.1 |" in result.stdout and "| noise_stddev | 0.3 |" in result.stdout
     saved = json.loads((out / "sweep.json").read_text())
     assert [r["value"] for r in saved["records"]] == [0.1, 0.3] and (out / "sweep.png").is_file()
-    bad = subprocess.run([sys.executable, "-m", "ddpg_tf", "sweep", "--param", "tau"], cwd=ROOT,
-                         capture_output=True, text=True, timeout=120)  # fmt: skip
-    assert bad.returncode == 2 and "expected NAME=V1,V2" in bad.stderr
+
+
+def test_command_line_sweep_refuses_a_parameter_without_values(capsys):
+    from ddpg_tf.experiments.cli import main
+
+    with pytest.raises(SystemExit) as exit_status:
+        main(["sweep", "--param", "tau"])
+    assert exit_status.value.code == 2 and "expected NAME=V1,V2" in capsys.readouterr().err
 
 
 def test_a_sweep_on_workers_gives_each_trial_its_record_in_order():
