@@ -3,7 +3,6 @@
 Each test here failed on the code before the fix it checks.
 """
 
-from pathlib import Path
 
 import gymnasium as gym
 import keras
@@ -13,8 +12,6 @@ import pytest
 from ddpg_tf import Batch, DDPGAgent, PrioritizedReplayBuffer, ReplayBuffer, record_episode, test_agent, train
 from ddpg_tf.experiments.cli import main
 from ddpg_tf.hyperparameters import Hyperparameters
-
-ROOT = Path(__file__).resolve().parent.parent
 
 
 # --- 1. prioritized replay's sample() follows the priorities ---
