@@ -693,14 +693,15 @@ plt.show()
 # showed above.
 
 # %% [markdown]
-# **And on BipedalWalker.** Our two runs storing cut-offs as terminal part. Seed 0 tests at
-# −116.9 and trained like our default runs. Seed 1 tests at 183.5, beside the zoo's 197.5; it
-# trained better than our default runs and below the zoo's run (its last 300 training
-# episodes average −24.6, the training table above), and its last evaluation is the best of
-# its final stretch: like the zoo's run, a policy caught at its best. Two runs against three
-# rank nothing (the interval for $P$ runs from 0.33 to 1.00): one of two walking where none
-# of three did is a lead for the zoo's handling of cut-offs, not yet a finding. The minutes
-# are no speed comparison: the runs marked contended shared their core with other work.
+# **And on BipedalWalker.** Of our three runs storing cut-offs as terminal, one walks: seed 1
+# tests at 183.5, beside the zoo's 197.5, and the other two test at −116.9 and −122.1. Two
+# of the three trained better than any default run of ours, the third like them, and all
+# three below the zoo's run (the training table above). The walking run's last evaluation is
+# the best of its final stretch: like the zoo's run, a policy caught at its best; the other
+# two's evaluations swing and end low. Three runs against three rank nothing (the interval
+# for $P$ runs from 0.33 to 1.00): one of three walking where none of three did is a lead for
+# the zoo's handling of cut-offs, not yet a finding. The minutes are no speed comparison: the
+# runs marked contended shared their core with other work.
 
 # %% [markdown]
 # ## 8. What this chapter concludes
@@ -722,9 +723,9 @@ plt.show()
 #   zoo's run trained better than ours until the end. Storing cut-offs as terminal, the
 #   zoo's way, does not explain LunarLander's figure: three runs of ours tested like ours,
 #   and so did Stable-Baselines3's own DDPG, three runs each way. On BipedalWalker it may
-#   explain part of the gap: of two runs of ours stored that way one walks (183.5, beside
-#   the zoo's 197.5) and one does not, where none of our three default runs walks; more
-#   seeds will tell.
+#   explain part of the gap: of three runs of ours stored that way one walks (183.5, beside
+#   the zoo's 197.5) and two do not, where none of our three default runs walks; three a
+#   side rank nothing, more seeds will tell.
 #
 # The lesson reaches past DDPG and TD3: a final test is one point on a curve that swings, so
 # algorithms are compared on several seeds, with intervals that say how far the seeds
