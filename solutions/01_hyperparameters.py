@@ -74,7 +74,7 @@ def final_test_return(hyperparameters: dict, seed: int, episodes: int = EPISODES
 
 # %%
 def check_final_test_return():
-    # no XLA compilation and small networks: a quick run (the tutorial's 400 and 300 units make it three times longer)
+    # no XLA compilation and small networks: a quick run (what it checks does not depend on their size)
     changed = {"actor_lr": 0.01, "noise_stddev": 0.5, "jit_compile": False, "hidden_units": (32,)}
     with runs_recorded() as run:  # the agents built and every episode run (reset seeds, actions) in the call
         first = final_test_return(changed, seed=3, episodes=2)

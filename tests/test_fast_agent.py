@@ -22,7 +22,7 @@ TD3 = {"twin_critics": True, "target_policy_noise": 0.2, "policy_delay": 2}
 # Options that touch different parts of the agent share a run (each run compiles its agents' programs anew):
 # OU noise (acting) with prioritized replay (sampling, the weighted update); parameter noise (the perturbed
 # actor) with layer normalisation (the networks), as Plappert et al. use them, and weight decay (the critic's
-# loss in the plain update). Six runs before, one per option.
+# loss in the plain update).
 OPTIONS = [{}, TD3, {"prioritized_replay": True, "noise_type": "ou"},
            {"noise_type": "parameter", "layer_norm": True, "critic_weight_decay": 0.01}]  # fmt: skip
 

@@ -180,7 +180,7 @@ def test_train_help_lists_every_hyperparameter_with_its_default(capsys, monkeypa
             flag = None
     for name, default in Hyperparameters.defaults().items():
         if name == "seed":
-            assert "--seed" in lines
+            assert "--seed" in lines and "--episodes" in lines  # the run's own options too
             continue
         flag = "--" + name.replace("_", "-")
         shown = " ".join(map(str, default)) if isinstance(default, tuple) else str(default)

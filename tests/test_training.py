@@ -110,16 +110,6 @@ def test_command_line_trains_saves_and_tests(tmp_path):
     assert tested.stdout.startswith("Test Episode 1, Total Reward:")
 
 
-def test_command_line_help(capsys):
-    # in this process: the command's own process is tested above (python -m ddpg_tf train and test)
-    from ddpg_tf.experiments.cli import main
-
-    with pytest.raises(SystemExit) as exit_status:
-        main(["train", "--help"])
-    out = capsys.readouterr().out
-    assert exit_status.value.code == 0 and "--episodes" in out and "--seed" in out
-
-
 def test_episode_limit_defaults_to_the_environments_time_limit():
     from ddpg_tf.episodes import episode_limit
 
