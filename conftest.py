@@ -11,6 +11,12 @@ os.environ.setdefault("TF_CPP_MIN_LOG_LEVEL", "2")
 # ``xla`` (tests/conftest.py) and every agent given jit_compile=True still compile.
 os.environ.setdefault("DDPG_TF_JIT_COMPILE", "0")
 os.environ.setdefault("MPLBACKEND", "module://matplotlib_inline.backend_inline")
+# One TensorFlow thread per process: ``make test`` runs two workers on two cores, and a second intra-op or
+# inter-op thread per worker only competes with the other worker (idle pool threads spin before they sleep),
+# which measurably cost CPU time here. tests/test_threads.py sets its own counts in its child processes.
+os.environ.setdefault("TF_NUM_INTRAOP_THREADS", "1")
+os.environ.setdefault("TF_NUM_INTEROP_THREADS", "1")
+os.environ.setdefault("OMP_NUM_THREADS", "1")
 # Ray starts its workers at nice 15; under ``make test`` the other xdist worker keeps a core busy
 # at nice 0, so a Ray worker got a sliver of a core and took minutes to import TensorFlow
 # (tests/test_tune.py, the runner's Ray backend). At nice 0 they share the cores fairly.

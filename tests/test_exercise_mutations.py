@@ -519,13 +519,34 @@ def mutate(source: str, old: str, new: str) -> str:
 
 def task_sources(exercise: str, task: int) -> list[str]:
     cells = code_cells(exercise)
-    imports = "\n".join(line for line in cells[0].splitlines() if not line.lstrip().startswith("%"))
+    imports = without_magics(cells[0])
     wanted = []
     for marker in TASK_CELLS[exercise, task]:
         holding = [source for source in cells if marker in source]
         assert len(holding) == 1, f"{exercise}: {len(holding)} cells hold {marker!r}"
         wanted += holding
     return [imports, *wanted]
+
+
+def without_magics(source: str) -> str:
+    """A cell without its IPython magics (``%matplotlib inline``): plain Python, as ``exec`` takes it."""
+    return "\n".join(line for line in source.splitlines() if not line.lstrip().startswith("%"))
+
+
+def run_notebook_cells(cells: list[str]) -> str:
+    """Every cell in order, in one namespace, as a kernel runs them; what they printed (raises if a cell fails).
+
+    In this process: a kernel would add its start and TensorFlow's import to the cells' own work. The
+    figures go to matplotlib's inline backend (conftest.py) and are closed afterwards.
+    """
+    from IPython.display import display
+
+    try:
+        return run_task([without_magics(source) for source in cells], {"display": display})
+    finally:
+        import matplotlib.pyplot as plt
+
+        plt.close("all")
 
 
 def run_task(sources: list[str], names: dict | None = None) -> str:
@@ -586,8 +607,7 @@ def test_every_task_has_at_least_three_wrong_answers():
 
 @pytest.mark.parametrize("exercise", sorted(WHOLE_RUN))
 def test_the_notebook_runs_to_the_end_with_a_wrong_answer(exercise, tmp_path, monkeypatch):
-    """Every cell of the exercise, in order, in one namespace as a kernel runs them (in this process: a kernel
-    would add its start and TensorFlow's import to the cells' own work; the exercises' nbval runs start kernels)."""
+    """Every cell of the exercise, the solutions in place and one of them wrong (``run_notebook_cells``)."""
     monkeypatch.chdir(tmp_path)  # where the notebook would write its files
     mutation = next(m for m in MUTATIONS if m.exercise == exercise and m.slip == WHOLE_RUN[exercise])
     notebook = jupytext.read(SOLUTIONS / f"{exercise}.py")
@@ -596,19 +616,26 @@ def test_the_notebook_runs_to_the_end_with_a_wrong_answer(exercise, tmp_path, mo
     holding = [i for i, source in enumerate(cells) if mutation.old in source and "def check_" not in source]
     assert len(holding) == 1
     cells[holding[0]] = mutate(cells[holding[0]], mutation.old, mutation.new)
-    cells = ["\n".join(line for line in source.splitlines() if not line.lstrip().startswith("%"))
-             for source in cells]  # IPython's magics; the figures go to matplotlib's inline backend (conftest.py)
-    from IPython.display import display
-
-    try:
-        printed = run_task(cells, {"display": display})  # raises if any cell fails
-    finally:
-        import matplotlib.pyplot as plt
-
-        plt.close("all")
+    printed = run_notebook_cells(cells)
     assert f"[not right yet] Task {mutation.task}:" in printed
     others = {task for (name, task) in TASK_CELLS if name == exercise} - {mutation.task}
     for task in others:  # the untouched tasks still pass: the notebook, not only this test, judges fairly
         assert f"[correct] Task {task}:" in printed, printed
     if exercise != "03_improvements":  # 03's comparison uses the package's versions and never waits
         assert "wait" in printed, "the cells that use the wrong task should say they wait for it"
+
+
+@pytest.mark.parametrize("exercise", sorted(WHOLE_RUN))
+def test_the_exercise_runs_to_the_end_as_handed_out(exercise, tmp_path, monkeypatch):
+    """The generated exercise, nothing done yet, runs to its end: each check says its task is not done and
+    the cells that use a task wait for it. (This replaced the exercises' nbval runs, a kernel each for the
+    same cells; the solutions' nbval runs still run these cells in a kernel.)"""
+    monkeypatch.chdir(tmp_path)
+    notebook = jupytext.read(ROOT / "exercises" / f"{exercise}.py")
+    printed = run_notebook_cells([cell.source for cell in notebook.cells if cell.cell_type == "code"])
+    verdicts = [line for line in printed.splitlines() if "] Task " in line]
+    tasks = sorted(task for (name, task) in TASK_CELLS if name == exercise)
+    assert [line.split("] Task ")[1].split(":")[0] for line in verdicts] == [str(task) for task in tasks], printed
+    assert all(line.startswith("[not done yet] Task ") for line in verdicts), printed
+    if exercise != "03_improvements":  # 03's comparison uses the package's versions and never waits
+        assert "wait" in printed, printed

@@ -1,16 +1,12 @@
 """The one-at-a-time hyperparameter sweep: trials, records, summary, plot and command line."""
 
 import json
-import subprocess
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 from ddpg_tf.experiments.sweep import evaluate_config, plot_sweep, summarise, sweep, sweep_trials
 
-ROOT = Path(__file__).resolve().parent.parent
 TINY = {"episodes": 1, "test_episodes": 1, "update_every": 50}  # it updates from step 100 on
 
 
@@ -55,13 +51,16 @@ def test_sweep_records_and_summary():
     assert axes.get_xlabel() == "tau" and axes.get_ylabel() == "Final test return"
 
 
-def test_command_line_sweep_writes_records_and_plot(tmp_path):
+def test_command_line_sweep_writes_records_and_plot(tmp_path, capsys):
+    """The sweep command's main, in this process (``python -m ddpg_tf`` itself runs in test_training.py's
+    and test_checkpoints.py's subprocesses: a process of its own here only added TensorFlow's import)."""
+    from ddpg_tf.experiments.cli import main
+
     out = tmp_path / "sweep"
-    command = [sys.executable, "-m", "ddpg_tf", "sweep", "--param", "noise_stddev=0.1,0.3", "--seeds", "0",
-               "--episodes", "1", "--test-episodes", "1", "--out", str(out)]  # fmt: skip
-    result = subprocess.run(command, cwd=ROOT, capture_output=True, text=True, timeout=300)
-    assert result.returncode == 0, result.stderr
-    assert "| noise_stddev | 0.1 |" in result.stdout and "| noise_stddev | 0.3 |" in result.stdout
+    main(["sweep", "--param", "noise_stddev=0.1,0.3", "--seeds", "0", "--episodes", "1", "--test-episodes", "1",
+          "--out", str(out)])  # fmt: skip
+    printed = capsys.readouterr().out
+    assert "| noise_stddev | 0.1 |" in printed and "| noise_stddev | 0.3 |" in printed
     saved = json.loads((out / "sweep.json").read_text())
     assert [r["value"] for r in saved["records"]] == [0.1, 0.3] and (out / "sweep.png").is_file()
 

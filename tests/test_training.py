@@ -65,17 +65,19 @@ def test_moving_average_matches_the_progress_line():
 @pytest.mark.parametrize("agent_class, learns", [(DDPGAgent, True), (with_flipped_actor_loss(DDPGAgent), False)],
                          ids=["intact", "broken-update"])  # fmt: skip
 def test_short_pendulum_run_learns(agent_class, learns):
-    """30 episodes in the tutorial's rhythm and settings: the pendulum goes from flailing to balancing.
+    """30 episodes in the tutorial's settings: the pendulum goes from flailing to balancing.
 
     The networks have 64 and 64 units instead of 400 and 300: the test is about the algorithm
-    learning, not capacity, and the run costs a third. Seeds 1 and 2 pass too, with margin on both
-    criteria; at 20 episodes seed 0 fails the test criterion. The broken update is the check's own
-    mutation test: the same run with the actor's gradient reversed must fail both criteria, or they
-    would pass whatever the update did.
+    learning, not capacity, and the run costs a third. The updates come as 10 steps every 10
+    environment steps: as many gradient steps as the tutorial's one per step (test_agent.py and
+    test_fast_agent.py hold the grouped call to the single steps), with fewer calls. Seeds 1 and
+    2 pass too, with margin on both criteria (one per step, too); at 20 episodes seed 0 fails the
+    test criterion. The broken update is the check's own mutation test: the same run with the
+    actor's gradient reversed must fail both criteria, or they would pass whatever the update did.
     """
     env = gym.make("Pendulum-v1")
     agent = agent_class.from_env(env, seed=0, hidden_units=(64, 64))
-    history = train(agent, env, num_episodes=30, seed=0, verbose=False)
+    history = train(agent, env, num_episodes=30, seed=0, update_every=10, verbose=False)
     test_rewards = test_agent(agent, env, episodes=5, seed=100, verbose=False)
     assert (np.mean(history[-5:]) > np.mean(history[:5]) + 500) == learns
     assert (np.mean(test_rewards) > -400) == learns  # untrained, noise-free: about -1200 here
