@@ -26,10 +26,11 @@ def fit_terminal_rewards(agent, updates: int) -> tuple[np.ndarray, np.ndarray]:
 
 @pytest.mark.parametrize("implementation", ["ddpg_tf", "tutorial"])
 def test_critic_regresses_each_sample_on_its_own_target(implementation):
-    if implementation == "ddpg_tf":
-        q, rewards = fit_terminal_rewards(DDPGAgent(2, 1, 1.0, seed=0), updates=300)
-    else:
-        q, rewards = fit_terminal_rewards(ReferenceAgent(2, 1, 1.0), updates=150)
+    # The same 40 updates each: ours fits the eight rewards (Q's spread about the rewards' own), the tutorial's
+    # pulls every Q to their mean (its spread about 0.2 % of theirs); 40 eager updates of its 400-300 networks
+    # cost a quarter of the 150 this test once ran, and told the same.
+    agent = DDPGAgent(2, 1, 1.0, seed=0) if implementation == "ddpg_tf" else ReferenceAgent(2, 1, 1.0)
+    q, rewards = fit_terminal_rewards(agent, updates=40)
     fitted = np.corrcoef(q, rewards)[0, 1] > 0.95 and np.max(np.abs(q - rewards)) < 1.0
     if implementation == "ddpg_tf":
         assert fitted, f"Q {q} does not follow the rewards {rewards}"
