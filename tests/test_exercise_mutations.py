@@ -639,3 +639,17 @@ def test_the_exercise_runs_to_the_end_as_handed_out(exercise, tmp_path, monkeypa
     assert all(line.startswith("[not done yet] Task ") for line in verdicts), printed
     if exercise != "03_improvements":  # 03's comparison uses the package's versions and never waits
         assert "wait" in printed, printed
+
+
+@pytest.mark.parametrize("exercise", sorted(WHOLE_RUN))
+def test_the_solution_runs_to_the_end_and_every_check_says_correct(exercise, tmp_path, monkeypatch):
+    """The worked solution, every code cell in order, passes each of its own checks and runs to its end.
+    (This replaced the solutions' nbval runs, a kernel each for the same cells; none of their cells had its
+    output compared. The course notebooks still run in kernels under nbval.)"""
+    monkeypatch.chdir(tmp_path)
+    printed = run_notebook_cells(code_cells(exercise))
+    verdicts = [line for line in printed.splitlines() if "] Task " in line]
+    tasks = sorted(task for (name, task) in TASK_CELLS if name == exercise)
+    assert verdicts == [line for line in verdicts if line.startswith("[correct] Task ")], printed
+    assert [line.split("] Task ")[1].split(":")[0] for line in verdicts] == [str(task) for task in tasks], printed
+    assert "wait" not in printed, printed
