@@ -96,23 +96,22 @@ def test_the_graph_sees_function_level_imports():
     assert "ddpg_tf.training" in edges["ddpg_tf.analysis.evaluation"]
 
 
-def loaded_after(statement: str) -> list[str]:
+def loaded_after(*statements: str) -> list[list[str]]:
+    """The package's modules loaded after each statement in turn, in one fresh interpreter."""
     listing = "print(json.dumps(sorted(m for m in sys.modules if m.startswith('ddpg_tf'))))"
-    code = f"import sys, json\n{statement}\n{listing}"
+    code = "import sys, json\n" + "".join(f"{statement}\n{listing}\n" for statement in statements)
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    return json.loads(done.stdout.strip().splitlines()[-1])
+    return [json.loads(line) for line in done.stdout.strip().splitlines()[-len(statements):]]
 
 
-def test_importing_the_agent_loads_the_core_only():
-    loaded = loaded_after("import ddpg_tf.agent")
-    assert "ddpg_tf.agent" in loaded
-    assert not [name for name in loaded if name.count(".") >= 1 and name.split(".")[1] in FOLDERS], loaded
-
-
-def test_one_name_from_the_package_loads_its_own_module():
-    loaded = loaded_after("from ddpg_tf import ReplayBuffer")
-    assert "ddpg_tf.replay_buffer" in loaded
-    assert "ddpg_tf.agent" not in loaded and "ddpg_tf.training" not in loaded, loaded
+def test_one_name_loads_its_own_module_and_the_agent_the_core_only():
+    """One interpreter for both (each fresh interpreter imports TensorFlow): ``from ddpg_tf import ReplayBuffer``
+    loads the buffer's module and not the agent's; ``import ddpg_tf.agent`` then loads no folder's module."""
+    one_name, agent = loaded_after("from ddpg_tf import ReplayBuffer", "import ddpg_tf.agent")
+    assert "ddpg_tf.replay_buffer" in one_name
+    assert "ddpg_tf.agent" not in one_name and "ddpg_tf.training" not in one_name, one_name
+    assert "ddpg_tf.agent" in agent
+    assert not [name for name in agent if name.count(".") >= 1 and name.split(".")[1] in FOLDERS], agent
 
 
 @pytest.mark.parametrize("name", sorted(__import__("ddpg_tf").__all__))
