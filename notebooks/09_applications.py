@@ -49,7 +49,7 @@ from ddpg_tf import DDPGAgent, moving_average, train
 from ddpg_tf.course import budget
 from ddpg_tf.envs import DATA_CENTRE_ID, VEHICLE_ID, rescale_observations
 
-EVAL_SEEDS = list(range(1000, 1010))  # the same ten held-out episodes for every policy of a task
+EVAL_SEEDS = budget(list(range(1000, 1010)), [1000, 1001])  # ten held-out episodes for every policy (quick mode: two)
 
 
 def episode_returns(env, policy, seeds=EVAL_SEEDS, max_steps=1000):
@@ -366,8 +366,8 @@ def car_scores(agent):
 
 attempts = {}
 for name, (episodes, settings) in CAR_ATTEMPTS.items():
-    agent, seconds = car_attempt(budget(episodes, 2), settings)
-    attempts[name] = (budget(episodes, 2), settings, *car_scores(agent), seconds)
+    agent, seconds = car_attempt(budget(episodes, 1), settings)
+    attempts[name] = (budget(episodes, 1), settings, *car_scores(agent), seconds)
 attempts["this notebook's agent (above)"] = (car_episodes, {"gamma": 0.95, "noise_decay": 0.98},
                                               *car_scores(car_agent), car_seconds)  # fmt: skip
 lane_effort = car_breakdown(car_env, lane_keeper)[0][2]
