@@ -42,7 +42,8 @@ import numpy as np
 
 from ddpg_tf import DDPGAgent, moving_average, test_agent, train
 from ddpg_tf.course import budget, is_quick
-from ddpg_tf.course.exercise import check, check_tested, name_the_mistake, runs_recorded, update_every_used
+from ddpg_tf.course.exercise import (check, check_tested, name_the_mistake, runs_recorded, settings_of,
+                                     update_every_used)
 from ddpg_tf.course.exercise_agents import UNEVEN_BOUNDS_ID, check_agent
 from ddpg_tf.fast import policy_snapshot
 
@@ -237,9 +238,8 @@ def check_train_for_steps():
     assert set(run) == keys, f"the dict should have the keys {sorted(keys)}, got {sorted(run)}"
     assert recorded.agents, "train_for_steps should build its own fresh agent, DDPGAgent.from_env(...)"
     agent = recorded.agents[-1]
-    got = {name: agent.hyperparameters[name] for name in fast}
-    as_tuples = {name: tuple(v) if isinstance(v, (list, tuple)) else v for name, v in got.items()}  # [32] is (32,)
-    assert as_tuples == fast, (
+    got = settings_of(agent, fast)  # a list given as hidden_units reads as the tuple
+    assert got == fast, (
         f"agent_settings={fast} built an agent with {got}: pass them on, "
         "DDPGAgent.from_env(env, seed=seed, **agent_settings)"
     )

@@ -44,7 +44,7 @@ from IPython.display import display
 
 from ddpg_tf import DDPGAgent, test_agent, train
 from ddpg_tf.course import budget
-from ddpg_tf.course.exercise import check, check_tested, runs_recorded, update_every_used
+from ddpg_tf.course.exercise import check, check_tested, runs_recorded, settings_of, update_every_used
 from ddpg_tf.experiments.sweep import plot_sweep, summarise
 
 EPISODES = budget(40, 1)
@@ -81,8 +81,7 @@ def check_final_test_return():
     assert isinstance(first, float), f"return a float (float(np.mean(...))), got {type(first).__name__}"
     assert run.agents, "final_test_return should build its own fresh agent, DDPGAgent.from_env(...)"
     agent = run.agents[-1]
-    got = {name: agent.hyperparameters[name] for name in changed}
-    got = {name: tuple(v) if isinstance(v, (list, tuple)) else v for name, v in got.items()}  # [32] is (32,)
+    got = settings_of(agent, changed)  # a list given as hidden_units reads as the tuple
     assert got == changed, (
         f"final_test_return({changed}, ...) built an agent with {got}: pass the hyperparameters to the "
         "agent, all of them, DDPGAgent.from_env(env, seed=seed, **hyperparameters)"

@@ -22,7 +22,7 @@ import linecache
 import re
 import sysconfig
 import traceback
-from collections.abc import Callable, Iterator, Mapping, Sequence
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -203,6 +203,13 @@ def agents_made() -> Iterator[list[DDPGAgent]]:
 def update_every_used(agent: DDPGAgent) -> list[int | str]:
     """The ``update_every`` of each ``train(...)`` call on ``agent`` inside ``agents_made`` (or ``runs_recorded``)."""
     return list(agent.__dict__.get("_update_every_used", []))
+
+
+def settings_of(agent: DDPGAgent, names: Iterable[str]) -> dict[str, Any]:
+    """The agent's values of ``names``, a sequence as a tuple: the ``[32]`` a learner may pass is the ``(32,)``
+    a check asks for (the agent keeps ``hidden_units`` as it was given)."""
+    values = {name: agent.hyperparameters[name] for name in names}
+    return {name: tuple(value) if isinstance(value, (list, tuple)) else value for name, value in values.items()}
 
 
 @dataclasses.dataclass(eq=False)  # compared by identity: the arrays have no single truth value
