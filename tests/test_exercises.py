@@ -7,7 +7,16 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from ddpg_tf.course.exercise import agents_made, check, is_done, name_the_mistake, needs_numpy, runs_recorded, shapes_in
+from ddpg_tf.course.exercise import (
+    agents_made,
+    check,
+    is_done,
+    name_the_mistake,
+    needs_numpy,
+    runs_recorded,
+    settings_of,
+    shapes_in,
+)
 from ddpg_tf.course.exercise_agents import check_agent, fill, perturb_targets, stored
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -154,3 +163,12 @@ def test_runs_recorded_keeps_every_reset_seed_and_action_and_then_lets_go():
     assert run.tests() == [run.episodes[1]] and run.training() == [run.episodes[0]]
     assert np.allclose(run.episodes[1].actions, [[-1.0]]) and len(run.episodes[1].states) == 2
     assert env.spec.max_episode_steps == 200, "the wrapper passes the environment's own spec through"
+
+
+def test_settings_of_reads_a_list_given_as_hidden_units_as_its_tuple():
+    """A learner may pass hidden_units=[8]; the agent keeps it as given, and a check asking for (8,) accepts it."""
+    from ddpg_tf import DDPGAgent
+
+    agent = DDPGAgent(3, 1, 2.0, hidden_units=[8], noise_stddev=0.5)
+    assert agent.hyperparameters["hidden_units"] == [8]
+    assert settings_of(agent, ["hidden_units", "noise_stddev"]) == {"hidden_units": (8,), "noise_stddev": 0.5}
