@@ -44,9 +44,10 @@ def pytest_collection_modifyitems(config, items):
     """Under ``pytest -n 2`` (``make test``) a notebook's cells must stay together, in order, on one worker.
 
     Each notebook is a group of its own (an exercise or a solution too, when named on the command
-    line: ``make test`` runs those in the test process), so the two workers share the notebooks out; notebooks 05, 06 and 08 are one group, in that order, because 06 and 08
-    load the agent that 05 saves (``ddpg_tf.course.run_dir``). Plain tests are spread one by
-    one. Without ``--dist loadgroup`` the marks do nothing.
+    line: ``make test`` runs those in the test process), so the two workers share the notebooks
+    out; notebooks 05, 06 and 08 are one group, in that order, because 06 and 08 load the agent
+    that 05 saves (``ddpg_tf.course.run_dir``). Plain tests are spread one by one. Without
+    ``--dist loadgroup`` the marks do nothing.
     """
     import pytest
 

@@ -48,6 +48,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import numpy as np  # noqa: E402
 from machine import cpu_model  # noqa: E402
 from sb3_zoo import PUBLISHED, deterministic_returns, run_v1_worker  # noqa: E402
+from sb3_zoo import RESULTS as SB3_RESULTS  # noqa: E402
 
 from ddpg_tf.analysis.evaluation import TEST_SEED_OFFSET  # noqa: E402
 from ddpg_tf.experiments.presets import ZOO_TASKS  # noqa: E402
@@ -150,8 +151,9 @@ def late_evaluations(evaluations: list[dict[str, Any]], total_steps: int) -> lis
     return [e["mean"] for e in evaluations if e["steps"] > total_steps - LATE_STEPS]
 
 
-def table(results: Path = RESULTS, published: Path = PUBLISHED) -> str:
-    """Each zoo agent beside our runs of the same preset: late evaluations, then the final policy's test."""
+def table(results: Path = RESULTS, published: Path = PUBLISHED, sb3: Path = SB3_RESULTS) -> str:
+    """Each zoo agent beside our runs of the same preset, then Stable-Baselines3's runs of it (``sb3_zoo.py``):
+    training, late evaluations, then the final policy's test."""
     import gymnasium as gym
 
     lines = ["| preset | run | training episodes, the last 300: mean, how many at the solved line or more | "
@@ -168,31 +170,40 @@ def table(results: Path = RESULTS, published: Path = PUBLISHED) -> str:
         limit = gym.spec(ZOO_TASKS[task][0]).max_episode_steps
         return f"{int((lengths >= limit).sum())} of {len(lengths)}, {int((lengths[-LAST_EPISODES:] >= limit).sum())}"
 
+    def run_row(name: str, task: str, label: str, run: dict[str, Any], total_steps: int, env_id: str) -> str:
+        late = late_evaluations(run["evaluations"], total_steps)
+        per = len(run["evaluations"][-1]["returns"])
+        return (f"| {name} | {label} ({per} episodes an evaluation) | {training(run['train_rewards'], task)} | "
+                f"{cut_off(np.diff(run['curve_steps'], prepend=0), task)} | "
+                f"{np.mean(late):.1f} ({min(late):.1f} to {max(late):.1f}), {len(late)} | "
+                f"{run['evaluations'][-1]['mean']:.1f} | {np.mean(run['test_rewards']):.1f} ± "
+                f"{np.std(run['test_rewards']):.1f} ({len(run['test_rewards'])}), {env_id} |")  # fmt: skip
+
     for path in sorted(results.glob("*.json")):
         zoo = json.loads(path.read_text())
-        name = f"zoo-{zoo['algorithm']}-{zoo['task']}"
+        name, task = f"zoo-{zoo['algorithm']}-{zoo['task']}", zoo["task"]
         late = late_evaluations(zoo["evaluations"], zoo["evaluations"][-1]["steps"])
         tests = "; ".join(f"{np.mean(t['test_rewards']):.1f} ± {np.std(t['test_rewards']):.1f} "
                           f"({len(t['test_rewards'])}), {t['env_id']} with SB3 {t['machine']['stable_baselines3']}"
                           for t in zoo["tests"].values()) or "(model not in the folder)"  # fmt: skip
         per = zoo["evaluations"][-1]["episodes"]
         lines.append(f"| {name} | the zoo's one run ({per} episodes an evaluation) | "
-                     f"{training(zoo['monitor']['returns'], zoo['task'])} | "
-                     f"{cut_off(np.asarray(zoo['monitor']['lengths']), zoo['task'])} | {np.mean(late):.1f} "
+                     f"{training(zoo['monitor']['returns'], task)} | "
+                     f"{cut_off(np.asarray(zoo['monitor']['lengths']), task)} | {np.mean(late):.1f} "
                      f"({min(late):.1f} to {max(late):.1f}), {len(late)} | {zoo['evaluations'][-1]['mean']:.1f} | "
                      f"{tests} |")  # fmt: skip
         for run_path in sorted(published.glob(f"{name}*-seed*.json")):
             run = json.loads(run_path.read_text())
-            late = late_evaluations(run["evaluations"], run["train_settings"]["max_total_steps"])
             variant = " (cut-offs terminal)" if run["train_settings"].get("timeouts_as_terminal") else ""
-            per = len(run["evaluations"][-1]["returns"])
-            lines.append(f"| {name} | ddpg_tf seed {run['seed']}{variant} ({per} episodes an evaluation) | "
-                         f"{training(run['train_rewards'], zoo['task'])} | "
-                         f"{cut_off(np.diff(run['curve_steps'], prepend=0), zoo['task'])} | "
-                         f"{np.mean(late):.1f} ({min(late):.1f} to {max(late):.1f}), {len(late)} | "
-                         f"{run['evaluations'][-1]['mean']:.1f} | {np.mean(run['test_rewards']):.1f} ± "
-                         f"{np.std(run['test_rewards']):.1f} ({len(run['test_rewards'])}), "
-                         f"{ZOO_TASKS[zoo['task']][0]} |")
+            lines.append(run_row(name, task, f"ddpg_tf seed {run['seed']}{variant}", run,
+                                 run["train_settings"]["max_total_steps"], ZOO_TASKS[task][0]))  # fmt: skip
+        theirs = [json.loads(p.read_text()) for p in sorted(sb3.glob("*.json"))] if zoo["algorithm"] == "ddpg" else []
+        for run in sorted((run for run in theirs if run["preset"] == name), key=lambda run: (run["run"], run["seed"])):
+            terminal = not run.get("sb3_settings", {}).get("replay_buffer_kwargs", {}).get("handle_timeout_termination",
+                                                                                           True)  # fmt: skip
+            label = f"SB3 {run['machine']['stable_baselines3']} seed {run['seed']}"
+            label += " (cut-offs terminal)" if terminal or run["run"].startswith("sb3v1") else ""
+            lines.append(run_row(name, task, label, run, run["total_steps"], run["env_id"]))
     return "\n".join(lines) + "\n"
 
 

@@ -578,8 +578,9 @@ print("se: the standard error over each run's start states (sample std of estima
 #
 # `benchmarks/zoo_agent.py` reads those folders and tests the saved agent the way section 5
 # tests ours: 100 noise-free episodes from seeds 10 000 to 10 099. Its table sets the zoo's
-# run beside each of ours: the last 300 training episodes (with exploration noise), the
-# evaluations of the last 100 000 steps, and the final policy's test. The zoo's BipedalWalker
+# run beside each of ours, then beside each run of Stable-Baselines3's own DDPG (below): the
+# last 300 training episodes (with exploration noise), the evaluations of the last 100 000
+# steps, and the final policy's test. The zoo's BipedalWalker
 # model is kept in Git LFS, which the snapshot read here lacked: for it, the training
 # record only.
 
@@ -704,6 +705,18 @@ plt.show()
 # runs marked contended shared their core with other work.
 
 # %% [markdown]
+# **Stable-Baselines3 on BipedalWalker, the zoo's way.** Its first run, SB3 2.9 storing
+# cut-offs as terminal (a second seed is running), tests at −102.9 ± 38.5: it does not walk.
+# It trained like our runs stored the same way, not like the zoo's run: its last 300 training
+# episodes average −45.1, between our −100.4 and −24.6 and below the zoo's 16.9 (the
+# training table above). It walked at times, its evaluations over the last 100 000 steps
+# reaching 222.7, but they swing, and the last is −108.9. So on this seed the field's
+# reference DDPG, with the zoo's settings and its handling of cut-offs on today's software,
+# falls short of the zoo's figure, as two of our three runs stored that way do. One run is no
+# rate. Its minutes are no speed figure either: it was resumed twice, and shared its core or
+# was paused for part of the run.
+
+# %% [markdown]
 # ## 8. What this chapter concludes
 #
 # - **Pendulum.** TD3's changes neither help nor hurt: every seed of both algorithms tests
@@ -725,7 +738,8 @@ plt.show()
 #   and so did Stable-Baselines3's own DDPG, three runs each way. On BipedalWalker it may
 #   explain part of the gap: of three runs of ours stored that way one walks (183.5, beside
 #   the zoo's 197.5) and two do not, where none of our three default runs walks; three a
-#   side rank nothing, more seeds will tell.
+#   side rank nothing, more seeds will tell. Stable-Baselines3's own DDPG stored that way
+#   has one finished run there, and it does not walk either.
 #
 # The lesson reaches past DDPG and TD3: a final test is one point on a curve that swings, so
 # algorithms are compared on several seeds, with intervals that say how far the seeds
