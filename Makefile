@@ -8,13 +8,17 @@ SB3_STAMP := $(VENV)/.sb3-$(shell cksum benchmarks/requirements-sb3.txt | cut -d
 
 .PHONY: install install-ray install-sb3 sweep sweep-ray environments published train test lab tensorboard notebooks solutions exercises benchmark benchmark-results learning-results lint clean
 
-## --no-compile: Python compiles a module to bytecode the first time it is imported, instead of pip compiling
-## all ~21 000 installed files up front, most never imported (TensorFlow's 1 847 alone took 4.4 s of one core).
+## pip installs without compiling, then compileall compiles the environment's files on every core (-j 0) but
+## the libraries' own test folders: pip compiles one file after another. A machine may set
+## PYTHONDONTWRITEBYTECODE (this one does), so nothing compiled later would be kept: every process
+## would compile TensorFlow's modules again as it imports them.
+BYTECODE = $(PY) -m compileall -q -j 0 -x '/tests?/' "$$($(PY) -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')" > /dev/null
 $(STAMP): requirements.txt pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
 	$(PY) -m pip install --quiet --no-compile -r requirements.txt
 	$(PY) -m pip install --quiet --no-deps -e .
+	$(BYTECODE)
 	rm -f $(VENV)/.installed-* && touch $@
 
 install: $(STAMP)
@@ -22,6 +26,7 @@ install: $(STAMP)
 ## The optional extra: Ray Tune for sweeps that scale out (make test needs it for tests/test_tune.py).
 $(RAY_STAMP): $(STAMP) requirements-ray.txt
 	$(PY) -m pip install --quiet --no-compile -r requirements-ray.txt
+	$(BYTECODE)
 	rm -f $(VENV)/.ray-* && touch $@
 
 install-ray: $(RAY_STAMP)
@@ -29,6 +34,7 @@ install-ray: $(RAY_STAMP)
 ## Stable-Baselines3 (PyTorch, CPU): the peer of benchmarks/sb3_zoo.py and speed.py --sb3 (make test checks sb3_zoo.py).
 $(SB3_STAMP): $(STAMP) benchmarks/requirements-sb3.txt
 	$(PY) -m pip install --quiet --no-compile -r benchmarks/requirements-sb3.txt
+	$(BYTECODE)
 	rm -f $(VENV)/.sb3-* && touch $@
 
 install-sb3: $(SB3_STAMP)
