@@ -11,8 +11,9 @@ SB3_STAMP := $(VENV)/.sb3-$(shell cksum benchmarks/requirements-sb3.txt | cut -d
 ## pip installs without compiling, then compileall compiles the environment's files on every core (-j 0) but
 ## the libraries' own test folders: pip compiles one file after another. A machine may set
 ## PYTHONDONTWRITEBYTECODE (this one does), so nothing compiled later would be kept: every process
-## would compile TensorFlow's modules again as it imports them.
-BYTECODE = $(PY) -m compileall -q -j 0 -x '/tests?/' "$$($(PY) -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')" > /dev/null
+## would compile TensorFlow's modules again as it imports them. A library file this Python cannot compile
+## (PyTorch ships one written for Python 3.12) fails its own import the same way later: not an install failure.
+BYTECODE = $(PY) -m compileall -q -j 0 -x '/tests?/' "$$($(PY) -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')" > /dev/null 2>&1 || true
 $(STAMP): requirements.txt pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
