@@ -8,18 +8,13 @@ SB3_STAMP := $(VENV)/.sb3-$(shell cksum benchmarks/requirements-sb3.txt | cut -d
 
 .PHONY: install install-ray install-sb3 sweep sweep-ray environments published train test lab tensorboard notebooks solutions exercises benchmark benchmark-results learning-results lint clean
 
-## pip installs without compiling, then compileall compiles the environment's files on every core (-j 0) but
-## the libraries' own test folders: pip compiles one file after another. A machine may set
-## PYTHONDONTWRITEBYTECODE (this one does), so nothing compiled later would be kept: every process
-## would compile TensorFlow's modules again as it imports them. A library file this Python cannot compile
-## (PyTorch ships one written for Python 3.12) fails its own import the same way later: not an install failure.
-BYTECODE = $(PY) -m compileall -q -j 0 -x '/tests?/' "$$($(PY) -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')" > /dev/null 2>&1 || true
+## pip installs without compiling its ~21 000 files to bytecode one after another (about a minute of one core
+## here); Python compiles a module when it is first imported and keeps it (make test makes sure it may).
 $(STAMP): requirements.txt pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
 	$(PY) -m pip install --quiet --no-compile -r requirements.txt
 	$(PY) -m pip install --quiet --no-deps -e .
-	$(BYTECODE)
 	rm -f $(VENV)/.installed-* && touch $@
 
 install: $(STAMP)
@@ -27,7 +22,6 @@ install: $(STAMP)
 ## The optional extra: Ray Tune for sweeps that scale out (make test needs it for tests/test_tune.py).
 $(RAY_STAMP): $(STAMP) requirements-ray.txt
 	$(PY) -m pip install --quiet --no-compile -r requirements-ray.txt
-	$(BYTECODE)
 	rm -f $(VENV)/.ray-* && touch $@
 
 install-ray: $(RAY_STAMP)
@@ -35,7 +29,6 @@ install-ray: $(RAY_STAMP)
 ## Stable-Baselines3 (PyTorch, CPU): the peer of benchmarks/sb3_zoo.py and speed.py --sb3 (make test checks sb3_zoo.py).
 $(SB3_STAMP): $(STAMP) benchmarks/requirements-sb3.txt
 	$(PY) -m pip install --quiet --no-compile -r benchmarks/requirements-sb3.txt
-	$(BYTECODE)
 	rm -f $(VENV)/.sb3-* && touch $@
 
 install-sb3: $(SB3_STAMP)
@@ -45,8 +38,10 @@ train: install
 	$(PY) -m ddpg_tf train --env Pendulum-v1 --episodes 200 --seed 0 --out runs/pendulum
 
 ## Everything CI runs, on two workers (conftest.py keeps each notebook's cells together; -n 0: one process).
+## (env -u: where PYTHONDONTWRITEBYTECODE is set, as on this machine, no bytecode would be kept, and each of the
+## suite's ~60 processes would compile TensorFlow's modules again.)
 test: install install-ray install-sb3
-	$(PY) -m pytest -n 2 --dist loadgroup
+	env -u PYTHONDONTWRITEBYTECODE $(PY) -m pytest -n 2 --dist loadgroup
 
 ## Re-execute every course notebook in full (real runs) and write the outputs into the .ipynb files.
 notebooks: install
