@@ -706,7 +706,7 @@ plt.show()
 
 # %% [markdown]
 # **Stable-Baselines3 on BipedalWalker, the zoo's way.** Its first run, SB3 2.9 storing
-# cut-offs as terminal (a second seed is running), tests at −102.9 ± 38.5: it does not walk.
+# cut-offs as terminal (a second seed is part-way), tests at −102.9 ± 38.5: it does not walk.
 # It trained like our runs stored the same way, not like the zoo's run: its last 300 training
 # episodes average −45.1, between our −100.4 and −24.6 and below the zoo's 16.9 (the
 # training table above). It walked at times, its evaluations over the last 100 000 steps
