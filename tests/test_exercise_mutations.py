@@ -6,8 +6,10 @@ normalisation, noisy actions, a hard-coded constant ...) and its check must give
 another verdict. To stay fast, a mutation runs only the cells it needs (the imports,
 the task's code, its check) in this process, in the quick mode; once per exercise the
 whole notebook runs with a wrong answer, to show the cells after a failed check wait
-instead of crashing (and that the untouched tasks' checks still say ``[correct]``, which
-also shows that the solutions pass their own checks).
+instead of crashing (and that the untouched tasks' checks still say ``[correct]``). Each
+solution and each exercise as handed out also runs whole, here rather than in a kernel of
+its own: every check of the solution says ``[correct]``, every check of the exercise
+``[not done yet]``.
 
 The list is the spec of what a check must catch: each entry names the slip and a piece
 of the hint, which should name that slip rather than a symptom. ``EQUIVALENTS`` are the
@@ -629,7 +631,7 @@ def test_the_notebook_runs_to_the_end_with_a_wrong_answer(exercise, tmp_path, mo
 def test_the_exercise_runs_to_the_end_as_handed_out(exercise, tmp_path, monkeypatch):
     """The generated exercise, nothing done yet, runs to its end: each check says its task is not done and
     the cells that use a task wait for it. (This replaced the exercises' nbval runs, a kernel each for the
-    same cells; the solutions' nbval runs still run these cells in a kernel.)"""
+    same cells, none of them with its output compared.)"""
     monkeypatch.chdir(tmp_path)
     notebook = jupytext.read(ROOT / "exercises" / f"{exercise}.py")
     printed = run_notebook_cells([cell.source for cell in notebook.cells if cell.cell_type == "code"])
