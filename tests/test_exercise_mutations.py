@@ -551,6 +551,16 @@ def run_notebook_cells(cells: list[str]) -> str:
         plt.close("all")
 
 
+def tasks_of(exercise: str) -> list[int]:
+    return sorted(task for (name, task) in TASK_CELLS if name == exercise)
+
+
+def verdicts(printed: str) -> list[tuple[int, str]]:
+    """Each verdict line's task number and verdict, in order (``[correct] Task 2: ...`` is ``(2, "[correct]")``)."""
+    found = [line.split(" Task ", 1) for line in printed.splitlines() if "] Task " in line]
+    return [(int(rest.split(":")[0]), verdict) for verdict, rest in found]
+
+
 def run_task(sources: list[str], names: dict | None = None) -> str:
     """Execute the cells in one namespace, as the kernel would, and return what they printed."""
     namespace: dict = {"__name__": "__main__", **(names or {})}
@@ -635,10 +645,7 @@ def test_the_exercise_runs_to_the_end_as_handed_out(exercise, tmp_path, monkeypa
     monkeypatch.chdir(tmp_path)
     notebook = jupytext.read(ROOT / "exercises" / f"{exercise}.py")
     printed = run_notebook_cells([cell.source for cell in notebook.cells if cell.cell_type == "code"])
-    verdicts = [line for line in printed.splitlines() if "] Task " in line]
-    tasks = sorted(task for (name, task) in TASK_CELLS if name == exercise)
-    assert [line.split("] Task ")[1].split(":")[0] for line in verdicts] == [str(task) for task in tasks], printed
-    assert all(line.startswith("[not done yet] Task ") for line in verdicts), printed
+    assert verdicts(printed) == [(task, "[not done yet]") for task in tasks_of(exercise)], printed
     if exercise != "03_improvements":  # 03's comparison uses the package's versions and never waits
         assert "wait" in printed, printed
 
@@ -650,8 +657,5 @@ def test_the_solution_runs_to_the_end_and_every_check_says_correct(exercise, tmp
     output compared. The course notebooks still run in kernels under nbval.)"""
     monkeypatch.chdir(tmp_path)
     printed = run_notebook_cells(code_cells(exercise))
-    verdicts = [line for line in printed.splitlines() if "] Task " in line]
-    tasks = sorted(task for (name, task) in TASK_CELLS if name == exercise)
-    assert verdicts == [line for line in verdicts if line.startswith("[correct] Task ")], printed
-    assert [line.split("] Task ")[1].split(":")[0] for line in verdicts] == [str(task) for task in tasks], printed
+    assert verdicts(printed) == [(task, "[correct]") for task in tasks_of(exercise)], printed
     assert "wait" not in printed, printed
