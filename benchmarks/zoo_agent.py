@@ -47,7 +47,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import numpy as np  # noqa: E402
 from machine import cpu_model  # noqa: E402
-from sb3_zoo import PUBLISHED, deterministic_returns, run_v1_worker  # noqa: E402
+from sb3_zoo import PUBLISHED, deterministic_returns, run_name, run_v1_worker  # noqa: E402
 from sb3_zoo import RESULTS as SB3_RESULTS  # noqa: E402
 
 from ddpg_tf.analysis.evaluation import TEST_SEED_OFFSET  # noqa: E402
@@ -179,6 +179,7 @@ def table(results: Path = RESULTS, published: Path = PUBLISHED, sb3: Path = SB3_
                 f"{run['evaluations'][-1]['mean']:.1f} | {np.mean(run['test_rewards']):.1f} ± "
                 f"{np.std(run['test_rewards']):.1f} ({len(run['test_rewards'])}), {env_id} |")  # fmt: skip
 
+    theirs = [json.loads(path.read_text()) for path in sorted(sb3.glob("*.json"))]
     for path in sorted(results.glob("*.json")):
         zoo = json.loads(path.read_text())
         name, task = f"zoo-{zoo['algorithm']}-{zoo['task']}", zoo["task"]
@@ -197,12 +198,10 @@ def table(results: Path = RESULTS, published: Path = PUBLISHED, sb3: Path = SB3_
             variant = " (cut-offs terminal)" if run["train_settings"].get("timeouts_as_terminal") else ""
             lines.append(run_row(name, task, f"ddpg_tf seed {run['seed']}{variant}", run,
                                  run["train_settings"]["max_total_steps"], ZOO_TASKS[task][0]))  # fmt: skip
-        theirs = [json.loads(p.read_text()) for p in sorted(sb3.glob("*.json"))] if zoo["algorithm"] == "ddpg" else []
         for run in sorted((run for run in theirs if run["preset"] == name), key=lambda run: (run["run"], run["seed"])):
-            terminal = not run.get("sb3_settings", {}).get("replay_buffer_kwargs", {}).get("handle_timeout_termination",
-                                                                                           True)  # fmt: skip
+            bootstrapped = run["run"] == run_name(task, timeouts_as_terminal=False)  # as sb3_zoo names its sides
             label = f"SB3 {run['machine']['stable_baselines3']} seed {run['seed']}"
-            label += " (cut-offs terminal)" if terminal or run["run"].startswith("sb3v1") else ""
+            label += "" if bootstrapped else " (cut-offs terminal)"
             lines.append(run_row(name, task, label, run, run["total_steps"], run["env_id"]))
     return "\n".join(lines) + "\n"
 

@@ -62,9 +62,10 @@ def test_the_table_sets_stable_baselines3s_runs_beside_the_zoos(tmp_path):
             "algorithm": algorithm, "task": "LunarLanderContinuous", "tests": {},
             "evaluations": [{"steps": 300_000, "episodes": 10, "mean": 150.0}],
             "monitor": {"returns": [100.0, 250.0], "lengths": [1000, 300]}}))  # fmt: skip
-    for seed, handle in ((0, False), (1, True)):
+    for seed, handle, run in ((0, False, "sb3-ddpg-LunarLanderContinuous+terminal-timeouts"),
+                              (1, True, "sb3-ddpg-LunarLanderContinuous")):  # fmt: skip
         (sb3 / f"run{seed}.json").write_text(json.dumps({
-            "run": "sb3-ddpg-LunarLanderContinuous", "preset": "zoo-ddpg-LunarLanderContinuous", "seed": seed,
+            "run": run, "preset": "zoo-ddpg-LunarLanderContinuous", "seed": seed,
             "sb3_settings": {"replay_buffer_kwargs": {"handle_timeout_termination": handle}},
             "machine": {"stable_baselines3": "2.9.2"}, "env_id": "LunarLander-v3", "total_steps": 300_000,
             "train_rewards": [-100.0, 210.0, 230.0], "curve_steps": [1000, 1300, 1500],
@@ -72,9 +73,9 @@ def test_the_table_sets_stable_baselines3s_runs_beside_the_zoos(tmp_path):
                             {"steps": 290_000, "mean": 200.0, "returns": [200.0] * 5}],
             "test_rewards": [100.0, 300.0]}))  # fmt: skip
     rows = [line for line in zoo_agent.table(results, published, sb3).splitlines() if "SB3 2.9.2" in line]
-    assert rows == [
-        "| zoo-ddpg-LunarLanderContinuous | SB3 2.9.2 seed 0 (cut-offs terminal) (5 episodes an evaluation) | "
-        "113.3, 2 at 200 or more | 1 of 3, 1 | 200.0 (200.0 to 200.0), 1 | 200.0 | 200.0 ± 100.0 (2), LunarLander-v3 |",
+    assert rows == [  # by run name, then seed: bootstrapped first, as sb3_zoo.py's table
         "| zoo-ddpg-LunarLanderContinuous | SB3 2.9.2 seed 1 (5 episodes an evaluation) | "
+        "113.3, 2 at 200 or more | 1 of 3, 1 | 200.0 (200.0 to 200.0), 1 | 200.0 | 200.0 ± 100.0 (2), LunarLander-v3 |",
+        "| zoo-ddpg-LunarLanderContinuous | SB3 2.9.2 seed 0 (cut-offs terminal) (5 episodes an evaluation) | "
         "113.3, 2 at 200 or more | 1 of 3, 1 | 200.0 (200.0 to 200.0), 1 | 200.0 | 200.0 ± 100.0 (2), LunarLander-v3 |",
     ]
