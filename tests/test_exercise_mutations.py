@@ -509,8 +509,8 @@ WHOLE_RUN = {
 }
 
 
-def code_cells(exercise: str) -> list[str]:
-    notebook = jupytext.read(SOLUTIONS / f"{exercise}.py")
+def code_cells(exercise: str, folder: Path = SOLUTIONS) -> list[str]:
+    notebook = jupytext.read(folder / f"{exercise}.py")
     return [cell.source for cell in notebook.cells if cell.cell_type == "code"]
 
 
@@ -630,7 +630,7 @@ def test_the_notebook_runs_to_the_end_with_a_wrong_answer(exercise, tmp_path, mo
     cells[holding[0]] = mutate(cells[holding[0]], mutation.old, mutation.new)
     printed = run_notebook_cells(cells)
     assert f"[not right yet] Task {mutation.task}:" in printed
-    others = {task for (name, task) in TASK_CELLS if name == exercise} - {mutation.task}
+    others = set(tasks_of(exercise)) - {mutation.task}
     for task in others:  # the untouched tasks still pass: the notebook, not only this test, judges fairly
         assert f"[correct] Task {task}:" in printed, printed
     if exercise != "03_improvements":  # 03's comparison uses the package's versions and never waits
@@ -643,8 +643,7 @@ def test_the_exercise_runs_to_the_end_as_handed_out(exercise, tmp_path, monkeypa
     the cells that use a task wait for it. (This replaced the exercises' nbval runs, a kernel each for the
     same cells, none of them with its output compared.)"""
     monkeypatch.chdir(tmp_path)
-    notebook = jupytext.read(ROOT / "exercises" / f"{exercise}.py")
-    printed = run_notebook_cells([cell.source for cell in notebook.cells if cell.cell_type == "code"])
+    printed = run_notebook_cells(code_cells(exercise, ROOT / "exercises"))
     assert verdicts(printed) == [(task, "[not done yet]") for task in tasks_of(exercise)], printed
     if exercise != "03_improvements":  # 03's comparison uses the package's versions and never waits
         assert "wait" in printed, printed
