@@ -19,7 +19,7 @@ os.environ.setdefault("TF_NUM_INTEROP_THREADS", "1")
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 # Ray starts its workers at nice 15; under ``make test`` the other xdist worker keeps a core busy
 # at nice 0, so a Ray worker got a sliver of a core and took minutes to import TensorFlow
-# (tests/test_tune.py, the runner's Ray backend). At nice 0 they share the cores fairly.
+# (tests/test_tune.py: the runner's Ray backend and Tune). At nice 0 they share the cores fairly.
 os.environ.setdefault("RAY_worker_niceness", "0")
 
 

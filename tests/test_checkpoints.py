@@ -76,7 +76,7 @@ def test_damaged_checkpoint_is_a_clear_error(tmp_path, countdown_env, damage):
         load_checkpoint(small_agent(env), tmp_path)
 
 
-def test_a_killed_training_process_resumes_and_loses_no_finished_episode(tmp_path):
+def test_a_killed_training_process_resumes_and_loses_no_finished_episode(tmp_path, capsys):
     out = tmp_path / "run"
     command = [sys.executable, "-m", "ddpg_tf", "train", "--episodes", "20", "--max-steps", "60", "--seed", "0",
                "--checkpoint-every", "1", "--test-episodes", "0", "--hidden-units", "32", "32",
@@ -94,9 +94,11 @@ def test_a_killed_training_process_resumes_and_loses_no_finished_episode(tmp_pat
     done_before = json.loads(progress_file.read_text())["rewards"]
     assert 3 <= len(done_before) < 20
 
-    resumed = subprocess.run(command + ["--resume"], cwd=ROOT, capture_output=True, text=True, timeout=300)
-    assert resumed.returncode == 0, resumed.stderr
-    assert f"{len(done_before)} episodes done" in resumed.stdout
+    # Resumed by the train command's main in this process: the killed run above was the fresh interpreter.
+    from ddpg_tf.experiments.cli import main
+
+    main(command[3:] + ["--resume"])
+    assert f"{len(done_before)} episodes done" in capsys.readouterr().out
     rewards = json.loads((out / "results.json").read_text())["train_rewards"]
     assert len(rewards) == 20 and rewards[: len(done_before)] == done_before
 

@@ -7,32 +7,39 @@ import pytest
 
 from ddpg_tf.analysis.evaluation import train_and_test
 from ddpg_tf.experiments.runner import run_jobs
-from ddpg_tf.experiments.threads import intra_op_threads
 
 TINY = {"env_id": "Pendulum-v1", "episodes": 2, "test_episodes": 1, "update_every": 50, "batch_size": 16,
         "hyperparameters": {"hidden_units": (8, 8), "jit_compile": False}}  # fmt: skip
 
 
 def test_a_seed_gives_the_same_numbers_whichever_worker_ran_it():
+    """Two workers side by side give each seed the numbers this process gives it, run after whatever ran here
+    before, in the other order. (This process runs on one TensorFlow thread too, conftest.py; it stands in
+    for the serial pool this test started before, a third fresh interpreter that added only its start.)"""
     jobs = [{**TINY, "seed": seed} for seed in (0, 1)]
     finished = []
     side_by_side = run_jobs(train_and_test, jobs, workers=2, with_worker=True,
                             on_result=lambda i, result: finished.append(i))  # fmt: skip
-    one_by_one = run_jobs(train_and_test, jobs[::-1], workers=1, with_worker=True)[::-1]  # the other order
+    here = [train_and_test(**job) for job in jobs[::-1]][::-1]  # the other order
     assert sorted(finished) == [0, 1]
-    for pool, serial in zip(side_by_side, one_by_one, strict=True):
-        assert pool["result"]["train_rewards"] == serial["result"]["train_rewards"]
-        assert pool["result"]["test_rewards"] == serial["result"]["test_rewards"]
-        assert pool["threads"] == serial["threads"] == 1  # every worker on one TensorFlow thread
+    for pool, serial in zip(side_by_side, here, strict=True):
+        assert pool["result"]["train_rewards"] == serial["train_rewards"]
+        assert pool["result"]["test_rewards"] == serial["test_rewards"]
+        assert pool["threads"] == 1  # every worker on one TensorFlow thread
     assert side_by_side[0]["result"]["train_rewards"] != side_by_side[1]["result"]["train_rewards"]
+    assert os.getpid() not in {outcome["pid"] for outcome in side_by_side}
     if hasattr(os, "sched_getaffinity") and len(os.sched_getaffinity(0)) >= 2:
         assert all(len(outcome["cores"]) == 1 for outcome in side_by_side)  # each worker pinned to one core
-        assert len({outcome["pid"] for outcome in one_by_one}) == 1  # workers=1: one process, in turn
 
 
-def test_a_failing_job_raises_its_error():
-    with pytest.raises(ValueError, match="give a budget"):
-        run_jobs(train_and_test, [{"env_id": "Pendulum-v1", "seed": 0}], workers=1)
+def test_one_worker_takes_the_jobs_in_turn_and_a_failing_job_raises_its_error():
+    """``workers=1``: one worker process, not this one, runs the jobs in turn; a job's error reaches the caller.
+    (``os.getpid`` as the job: its result names the process that ran it, and a keyword it does not take fails.)"""
+    finished = {}
+    with pytest.raises(TypeError, match="takes no keyword arguments"):
+        run_jobs(os.getpid, [{}, {}, {"bad": 1}], workers=1, on_result=lambda i, pid: finished.update({i: pid}))
+    assert sorted(finished) == [0, 1]  # the first two finished before the third failed
+    assert len(set(finished.values())) == 1 and os.getpid() not in finished.values()
 
 
 def test_bad_settings_are_refused():
@@ -40,12 +47,6 @@ def test_bad_settings_are_refused():
         run_jobs(train_and_test, [], backend="dask")
     with pytest.raises(ValueError, match="threads must be a whole number >= 1"):
         run_jobs(train_and_test, [], threads=0)
-
-
-def test_ray_backend_runs_each_call_on_the_thread_count_given():
-    pytest.importorskip("ray", reason="Ray is the optional extra: pip install -r requirements-ray.txt")
-    outcomes = run_jobs(intra_op_threads, [{}, {}], backend="ray", threads=1, with_worker=True)
-    assert [outcome["result"] for outcome in outcomes] == [1, 1]
 
 
 SCRIPT = """

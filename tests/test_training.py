@@ -83,7 +83,7 @@ def test_short_pendulum_run_learns(agent_class, learns):
     assert (np.mean(test_rewards) > -400) == learns  # untrained, noise-free: about -1200 here
 
 
-def test_command_line_trains_saves_and_tests(tmp_path):
+def test_command_line_trains_saves_and_tests(tmp_path, capsys):
     out = tmp_path / "run"
     command = [sys.executable, "-m", "ddpg_tf", "train", "--episodes", "2", "--max-steps", "40",
                "--test-episodes", "1", "--seed", "0", "--out", str(out)]  # fmt: skip
@@ -106,10 +106,13 @@ def test_command_line_trains_saves_and_tests(tmp_path):
     summary = json.loads((out / "results.json").read_text())
     assert len(summary["train_rewards"]) == 2 and len(summary["test_rewards"]) == 1
 
-    tested = subprocess.run([sys.executable, "-m", "ddpg_tf", "test", str(out / "agent"), "--episodes", "1",
-                             "--max-steps", "40"], cwd=ROOT, capture_output=True, text=True, timeout=300)  # fmt: skip
-    assert tested.returncode == 0, tested.stderr
-    assert tested.stdout.startswith("Test Episode 1, Total Reward:")
+    # The saved agent, tested by the test command's main in this process (the train command above already
+    # ran ``python -m ddpg_tf`` in a fresh interpreter; a second one would only add TensorFlow's import).
+    from ddpg_tf.experiments.cli import main
+
+    capsys.readouterr()
+    main(["test", str(out / "agent"), "--episodes", "1", "--max-steps", "40"])
+    assert capsys.readouterr().out.startswith("Test Episode 1, Total Reward:")
 
 
 def test_episode_limit_defaults_to_the_environments_time_limit():
