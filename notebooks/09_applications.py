@@ -348,6 +348,7 @@ CAR_ATTEMPTS = {  # name: episodes, settings that differ from the tutorial's
     "shorter horizon": (150, {"gamma": 0.95}),
     "and shrinking noise": (150, {"gamma": 0.95, "noise_decay": 0.98, "min_noise_stddev": 0.05}),
 }
+CAR_ATTEMPTS = budget(CAR_ATTEMPTS, dict(list(CAR_ATTEMPTS.items())[:1]))  # quick mode (tests): one attempt
 
 
 def car_attempt(episodes, settings):
