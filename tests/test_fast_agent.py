@@ -69,7 +69,8 @@ def test_the_fused_update_prepares_the_action_get_action_would_compute():
 
 
 def test_a_prepared_action_is_used_only_for_its_state_and_weights():
-    fast = agent_with_transitions(200, fast=True, noise_stddev=0.0)
+    # what is kept and when, not its digits: no XLA compile (the fused update's digits are the test above's)
+    fast = agent_with_transitions(200, fast=True, noise_stddev=0.0, jit_compile=False)
     fast.buffer.add(np.zeros(3), [0.5], 1.0, np.ones(3), False)
     fast.update(64)
     other = np.array([0.1, 0.2, 0.3], np.float32)
@@ -79,7 +80,9 @@ def test_a_prepared_action_is_used_only_for_its_state_and_weights():
 
 
 def test_numpy_acting_between_grouped_updates_is_taken_anew_after_each_update():
-    fast = agent_with_transitions(200, fast=True, noise_stddev=0.0)
+    # when the numpy copy is refreshed, compared to within rounding: no XLA compile (tests/test_policy_snapshot.py
+    # holds the copy to the actor)
+    fast = agent_with_transitions(200, fast=True, noise_stddev=0.0, jit_compile=False)
     fast.start_training(10)
     state = np.array([0.3, -0.2, 0.5], np.float32)
     before = fast.get_action(state)
