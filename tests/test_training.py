@@ -126,7 +126,7 @@ def test_episode_limit_defaults_to_the_environments_time_limit():
 
 def test_max_total_steps_ends_the_run_after_the_episode_that_reaches_the_budget():
     env = gym.make("Pendulum-v1")
-    agent = DDPGAgent.from_env(env, seed=0)
+    agent = DDPGAgent.from_env(env, seed=0, hidden_units=(16,))  # the budget's bookkeeping, not the networks
     steps = []
     history = train(agent, env, 100, 50, seed=0, update_every=25, max_total_steps=120, verbose=False,
                     on_episode_end=lambda episode, reward, info: steps.append(info["steps"]))  # fmt: skip
@@ -137,7 +137,7 @@ def test_max_total_steps_ends_the_run_after_the_episode_that_reaches_the_budget(
 
 def test_progress_bar_goes_to_stderr_and_the_tutorial_lines_stay_on_stdout(capsys):
     env = gym.make("Pendulum-v1")
-    agent = DDPGAgent.from_env(env, seed=0)
+    agent = DDPGAgent.from_env(env, seed=0, hidden_units=(16,))
     train(agent, env, 3, 20, seed=0, update_every=20, log_every=1, progress=True)
     out, err = capsys.readouterr()
     assert out.splitlines() == [f"Episode {i}, Avg Reward: {line.split(': ')[1]}"
