@@ -170,7 +170,7 @@ VARIANTS = {
 CHAIN = list(VARIANTS)[:4]  # the cumulative path from DDPG to TD3
 ALONE = ["+ clipped double-Q", "smoothing alone", "delay alone"]  # each change alone on DDPG
 SEEDS = budget([0, 1, 2], [0])
-EPISODES = budget(100, 2)
+EPISODES = budget(100, 1)
 SETTINGS = {"episodes": EPISODES, "update_every": 50, "probe_every": budget(10, 1),
             "probe_seeds": list(range(60_000, 60_000 + budget(5, 2))), "probe_horizon": budget(1000, 50),
             "replayed": budget(50, 4), "rollouts": budget(4, 2), "eval_every": budget(10, 1),
