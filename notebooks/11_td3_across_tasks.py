@@ -705,16 +705,26 @@ plt.show()
 # runs marked contended shared their core with other work.
 
 # %% [markdown]
-# **Stable-Baselines3 on BipedalWalker, the zoo's way.** Its first run, SB3 2.9 storing
-# cut-offs as terminal (a second seed is part-way), tests at −102.9 ± 38.5: it does not walk.
-# It trained like our runs stored the same way, not like the zoo's run: its last 300 training
-# episodes average −45.1, between our −100.4 and −24.6 and below the zoo's 16.9 (the
-# training table above). It walked at times, its evaluations over the last 100 000 steps
-# reaching 222.7, but they swing, and the last is −108.9. So on this seed the field's
-# reference DDPG, with the zoo's settings and its handling of cut-offs on today's software,
-# falls short of the zoo's figure, as two of our three runs stored that way do. One run is no
-# rate. Its minutes are no speed figure either: it was resumed twice, and shared its core or
-# was paused for part of the run.
+# **Stable-Baselines3 on BipedalWalker, the zoo's way.** Its two runs, SB3 2.9 storing
+# cut-offs as terminal, test at −102.9 and −64.4: neither walks. They trained like our runs
+# stored the same way, not like the zoo's run: their last 300 training episodes average
+# −45.1 and −94.8, below the zoo's 16.9 (the training table above). Both walked at times,
+# their evaluations swing, and both end low (−108.9 and −91.6). So the field's reference
+# DDPG, with the zoo's settings and its handling of cut-offs on today's software, falls short
+# of the zoo's figure on both seeds, as two of our three runs stored that way do. Two runs
+# against three rank nothing (the table's interval for $P$ runs from 0.00 to 1.00). Their
+# minutes are no speed figure: each was resumed twice, and shared its core or was paused.
+
+# %% [markdown]
+# **What explains the zoo's DDPG figure, from these runs.** On LunarLander, one run's good
+# final policy: the zoo's own agent scores its figure on our test, and its training, ours
+# and Stable-Baselines3's looked alike. On BipedalWalker none of the tested differences does:
+# not the settings (the zoo's own files), not our implementation (Stable-Baselines3's DDPG,
+# stored the zoo's way, does not walk at its end either), and not the handling of cut-offs
+# alone (one of our three runs stored that way walks, the other two do not). The zoo's run
+# trained better than every run here, and its figure tests its policy at its best moment.
+# What else it had, Stable-Baselines3 1.0 on gym's older task or one fortunate seed, these
+# runs cannot tell.
 
 # %% [markdown]
 # ## 8. What this chapter concludes
@@ -732,14 +742,12 @@ plt.show()
 #   bias and the poorer policy together, not which causes which; notebook 10 adds TD3's
 #   changes one at a time.
 # - **The zoo's DDPG.** On LunarLander its figure is one good draw: the zoo's own agent
-#   scores its figure on our test, and its training looked like ours. On BipedalWalker the
-#   zoo's run trained better than ours until the end. Storing cut-offs as terminal, the
-#   zoo's way, does not explain LunarLander's figure: three runs of ours tested like ours,
-#   and so did Stable-Baselines3's own DDPG, three runs each way. On BipedalWalker it may
-#   explain part of the gap: of three runs of ours stored that way one walks (183.5, beside
-#   the zoo's 197.5) and two do not, where none of our three default runs walks; three a
-#   side rank nothing, more seeds will tell. Stable-Baselines3's own DDPG stored that way
-#   has one finished run there, and it does not walk either.
+#   scores its figure on our test, and its training looked like ours. Storing cut-offs as
+#   terminal, the zoo's way, does not explain it: three runs of ours tested like ours, and so
+#   did Stable-Baselines3's own DDPG, three runs each way. On BipedalWalker the zoo's run
+#   trained better than ours until the end, and none of the tested differences explains its
+#   figure: of three runs of ours stored the zoo's way one walks and two do not, and
+#   Stable-Baselines3's own DDPG stored that way walks on neither of its two runs.
 #
 # The lesson reaches past DDPG and TD3: a final test is one point on a curve that swings, so
 # algorithms are compared on several seeds, with intervals that say how far the seeds
