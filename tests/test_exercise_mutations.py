@@ -629,10 +629,9 @@ def test_the_notebook_runs_to_the_end_with_a_wrong_answer(exercise, tmp_path, mo
     assert len(holding) == 1
     cells[holding[0]] = mutate(cells[holding[0]], mutation.old, mutation.new)
     printed = run_notebook_cells(cells)
-    assert f"[not right yet] Task {mutation.task}:" in printed
-    others = set(tasks_of(exercise)) - {mutation.task}
-    for task in others:  # the untouched tasks still pass: the notebook, not only this test, judges fairly
-        assert f"[correct] Task {task}:" in printed, printed
+    # the wrong task is not right yet; the untouched tasks still pass: the notebook, not only this test, judges fairly
+    wanted = [(task, "[not right yet]" if task == mutation.task else "[correct]") for task in tasks_of(exercise)]
+    assert verdicts(printed) == wanted, printed
     if exercise != "03_improvements":  # 03's comparison uses the package's versions and never waits
         assert "wait" in printed, "the cells that use the wrong task should say they wait for it"
 
