@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+from ddpg_tf.analysis import comparison
 from ddpg_tf.analysis.comparison import as_scores, iqm, probability_of_improvement, verdict
 
 REPS = 300  # enough for the checks below, and quick
@@ -64,3 +65,30 @@ def test_the_same_scores_give_the_same_interval_whatever_numpys_global_state():
     after = np.random.get_state()
     assert state[0] == after[0] and np.array_equal(state[1], after[1])  # and it is handed back untouched
     assert iqm(scores, seed=1) != iqm(scores)  # the seed argument still chooses the resamples
+
+
+def test_the_statistics_are_rliables_own_bit_for_bit():
+    """The bootstrap recomputes its statistic on every resample; the course's numpy versions must give the very
+    numbers of rliable's (scipy's Mann-Whitney U and trim_mean), ties, equal columns, several tasks and sizes whose
+    quarter does not divide included, and so the very intervals."""
+    from rliable import metrics
+
+    rng = np.random.default_rng(0)
+    for _ in range(400):
+        shape_x, shape_y = (rng.integers(2, 12), 3), (rng.integers(2, 12), 3)
+        x, y = rng.integers(-3, 3, shape_x).astype(float), rng.integers(-3, 3, shape_y).astype(float)  # many ties
+        if len(x) == len(y):
+            x[:, 0] = y[:, 0]  # a task on which both sides scored alike
+        if rng.random() < 0.5:
+            x, y = rng.normal(0.0, 100.0, shape_x), rng.normal(20.0, 100.0, shape_y)
+        assert comparison.improvement_probability(x, y) == metrics.probability_of_improvement(x, y)
+        assert comparison.aggregate_iqm(x) == metrics.aggregate_iqm(x)
+    same = np.array([[1.0], [2.0], [2.0]])
+    assert comparison.improvement_probability(same, same) == metrics.probability_of_improvement(same, same) == 0.5
+    scores = as_scores([147.3, 186.4, 104.5, 45.0, 229.4, 12.9, 301.7])
+    others = as_scores([150.0, 120.2, 104.5, 90.1, 200.4])
+    ours = comparison._estimate((scores, others), comparison.improvement_probability, REPS, 0)
+    theirs = comparison._estimate((scores, others), metrics.probability_of_improvement, REPS, 0)
+    assert ours == theirs == probability_of_improvement(scores, others, reps=REPS)
+    theirs = comparison._estimate(scores, lambda x: np.array([metrics.aggregate_iqm(x)]), REPS, 0)
+    assert iqm(scores, reps=REPS) == theirs

@@ -76,21 +76,45 @@ def _estimate(data: Any, function: Callable[..., Any], reps: int, seed: int) -> 
 
 def iqm(scores: Sequence[float] | np.ndarray, reps: int = REPS, seed: int = 0) -> Interval:
     """The interquartile mean (the mean of the middle half of the runs) with its 95 % interval."""
-    from rliable import metrics
-
-    return _estimate(as_scores(scores), lambda x: np.array([metrics.aggregate_iqm(x)]), reps, seed)
+    return _estimate(as_scores(scores), lambda x: np.array([aggregate_iqm(x)]), reps, seed)
 
 
 def probability_of_improvement(
     scores_x: Sequence[float] | np.ndarray, scores_y: Sequence[float] | np.ndarray, reps: int = REPS, seed: int = 0
 ) -> Interval:
     """P(a run of X scores above a run of Y), averaged over tasks, with its 95 % interval (0.5: no difference)."""
-    from rliable import metrics
-
     x, y = as_scores(scores_x), as_scores(scores_y)
     if x.shape[1] != y.shape[1]:
         raise ValueError(f"X and Y need the same tasks, got {x.shape[1]} and {y.shape[1]}")
-    return _estimate((x, y), metrics.probability_of_improvement, reps, seed)
+    return _estimate((x, y), improvement_probability, reps, seed)
+
+
+# The two statistics the bootstrap recomputes on every resample (``REPS`` times per interval). rliable's own
+# (``rliable.metrics``) call scipy, whose checks of their input cost more than the arithmetic: a Mann-Whitney U
+# test per task for the probability of improvement, ``scipy.stats.trim_mean`` for the IQM. These compute the
+# same numbers, bit for bit (tests/test_comparison.py compares them with rliable's), from numpy alone.
+def improvement_probability(scores_x: np.ndarray, scores_y: np.ndarray) -> float:
+    """rliable's ``probability_of_improvement``: per task, the share of (x, y) pairs with x > y, a tie counting
+    a half (the Mann-Whitney U statistic over the number of pairs); 0.5 where both columns are equal; the mean
+    over tasks."""
+    per_task = []
+    for task in range(scores_x.shape[1]):
+        x, y = scores_x[:, task], scores_y[:, task]
+        if np.array_equal(x, y):
+            per_task.append(0.5)
+        else:
+            pairs_won = np.sum(x[:, None] > y[None, :]) + 0.5 * np.sum(x[:, None] == y[None, :])
+            per_task.append(pairs_won / (len(x) * len(y)))
+    return np.mean(per_task)
+
+
+def aggregate_iqm(scores: np.ndarray) -> float:
+    """rliable's ``aggregate_iqm`` (``scipy.stats.trim_mean(scores, 0.25, axis=None)``): the mean of the values
+    left when a quarter of them (rounded down) is cut from each end, found by the same partition."""
+    values = np.asarray(scores).ravel()
+    cut = int(0.25 * values.size)
+    middle = np.partition(values, (cut, values.size - cut - 1))[cut:values.size - cut]
+    return np.mean(middle)
 
 
 def verdict(x_name: str, y_name: str, improvement: Interval, runs: tuple[int, int]) -> str:
