@@ -19,12 +19,15 @@ from ddpg_tf.fast import FastDDPGAgent, FastPrioritizedDDPGAgent, FastTD3Agent
 pytestmark = pytest.mark.xla
 
 TD3 = {"twin_critics": True, "target_policy_noise": 0.2, "policy_delay": 2}
-# Options that touch different parts of the agent share a run (each run compiles its agents' programs anew):
-# OU noise (acting) with prioritized replay (sampling, the weighted update); parameter noise (the perturbed
-# actor) with layer normalisation (the networks), as Plappert et al. use them, and weight decay (the critic's
-# loss in the plain update).
-OPTIONS = [{}, TD3, {"prioritized_replay": True, "noise_type": "ou"},
-           {"noise_type": "parameter", "layer_norm": True, "critic_weight_decay": 0.01}]  # fmt: skip
+# Options that touch different parts of the agent share a run (each run compiles its agents' programs anew).
+# TD3's set goes through the fused update in the tutorial's rhythm, so it carries what changes that program:
+# layer normalisation (the networks) and weight decay (the critic's loss), with OU noise on the prepared
+# actions. Parameter noise never fuses (its exploring actor is not the updated one), nor does prioritized
+# replay (its weighted update is the readable one): they share the third run, acting through the perturbed
+# actor and sampling by priority. (Four runs before; OU noise was with prioritized replay, layer
+# normalisation and weight decay with parameter noise, where the fused program never ran them.)
+OPTIONS = [{}, {**TD3, "noise_type": "ou", "layer_norm": True, "critic_weight_decay": 0.01},
+           {"prioritized_replay": True, "noise_type": "parameter"}]  # fmt: skip
 
 
 def assert_same_weights(first, second):
