@@ -10,6 +10,7 @@ did not start. The other half of that rule, a session started inside is shut dow
 checked without starting Ray (its start and shutdown replaced by recorders).
 """
 
+import os
 from types import SimpleNamespace
 
 import pytest
@@ -28,9 +29,12 @@ def test_the_runners_calls_and_the_tune_sweep_run_on_ray_as_they_do_here(tmp_pat
 
     ray.init(include_dashboard=False, logging_level="ERROR", log_to_driver=False)
     try:
-        # the runner's Ray backend: each call in a fresh worker, on the thread count given
-        outcomes = run_jobs(intra_op_threads, [{}, {}], backend="ray", threads=1, with_worker=True)
-        assert [outcome["result"] for outcome in outcomes] == [1, 1]
+        # the runner's Ray backend: the call in a worker of Ray's, not this process, on the thread count given
+        # (one job: each worker pays TensorFlow's import, and a second job showed nothing the first does not)
+        # (2, where this process and its environment say 1: the count given, not one inherited)
+        outcomes = run_jobs(intra_op_threads, [{}], backend="ray", threads=2, with_worker=True)
+        assert [outcome["result"] for outcome in outcomes] == [2]
+        assert outcomes[0]["pid"] != os.getpid()
         assert ray.is_initialized(), "run_jobs shut down a Ray session it did not start"
 
         # the sweep on Tune: the local sweep's trials and results
