@@ -9,7 +9,10 @@ whole notebook runs with a wrong answer, to show the cells after a failed check 
 instead of crashing (and that the untouched tasks' checks still say ``[correct]``). Each
 solution and each exercise as handed out also runs whole, here rather than in a kernel of
 its own: every check of the solution says ``[correct]``, every check of the exercise
-``[not done yet]``.
+``[not done yet]``. The runs with a wrong answer and as handed out stop after the last cell
+that uses the learner's work (``up_to_the_learners_work``): what follows uses the package
+alone (03's comparison of its options), is the solution's own code, and runs in the
+solution's whole run.
 
 The list is the spec of what a check must catch: each entry names the slip and a piece
 of the hint, which should name that slip rather than a symptom. ``EQUIVALENTS`` are the
@@ -18,6 +21,7 @@ other side: correct answers written differently, which a check must call ``[corr
 
 from __future__ import annotations
 
+import ast
 import contextlib
 import io
 from dataclasses import dataclass
@@ -551,6 +555,52 @@ def run_notebook_cells(cells: list[str]) -> str:
         plt.close("all")
 
 
+def learners_work(exercise: str, cells: list[str]) -> list[bool]:
+    """Which of the cells use what a learner wrote: a task's function or class, a check's verdict (``ok_taskN``),
+    or a name that another such cell bound (a result computed with the learner's function)."""
+    names = {f"ok_task{task}" for task in tasks_of(exercise)}
+    for task in tasks_of(exercise):
+        for source in task_sources(exercise, task)[1:]:
+            names |= {node.name for node in ast.parse(source).body if isinstance(node, ast.FunctionDef | ast.ClassDef)}
+    uses = []
+    for source in cells:
+        tree = ast.parse(without_magics(source))
+        used = {node.id for node in ast.walk(tree) if isinstance(node, ast.Name)}
+        uses.append(bool(used & names))
+        if uses[-1]:  # the names it binds in the notebook's namespace carry the learner's work on
+            names |= bound_names(tree)
+    return uses
+
+
+def bound_names(tree: ast.Module) -> set[str]:
+    """The names a cell binds in the notebook's namespace (not a function's locals or a comprehension's)."""
+    scopes = (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef, ast.Lambda, ast.ListComp, ast.SetComp,
+              ast.DictComp, ast.GeneratorExp)  # fmt: skip
+    bound, pending = set(), list(tree.body)
+    while pending:
+        node = pending.pop()
+        if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef | ast.ClassDef):
+            bound.add(node.name)
+        elif isinstance(node, ast.Name) and isinstance(node.ctx, ast.Store):
+            bound.add(node.id)
+        elif isinstance(node, ast.alias):
+            bound.add((node.asname or node.name).split(".")[0])
+        if not isinstance(node, scopes):
+            pending += ast.iter_child_nodes(node)
+    return bound
+
+
+def up_to_the_learners_work(exercise: str, cells: list[str]) -> list[str]:
+    """The cells up to the last one that uses the learner's work. The ones after it (03's comparison of the
+    package's options, about 20 s in the quick mode) use the package alone and give the same output whatever
+    the tasks hold: they are the solution's own cells, and its whole run, which runs every cell, runs them."""
+    uses = learners_work(exercise, cells)
+    last = max(i for i, used in enumerate(uses) if used)
+    rest = cells[last + 1:]
+    assert rest == code_cells(exercise)[len(code_cells(exercise)) - len(rest):], "the cells left out are the solution's"
+    return cells[: last + 1]
+
+
 def tasks_of(exercise: str) -> list[int]:
     return sorted(task for (name, task) in TASK_CELLS if name == exercise)
 
@@ -619,7 +669,8 @@ def test_every_task_has_at_least_three_wrong_answers():
 
 @pytest.mark.parametrize("exercise", sorted(WHOLE_RUN))
 def test_the_notebook_runs_to_the_end_with_a_wrong_answer(exercise, tmp_path, monkeypatch):
-    """Every cell of the exercise, the solutions in place and one of them wrong (``run_notebook_cells``)."""
+    """Every cell of the exercise up to the last that uses a task, the solutions in place and one of them wrong
+    (``run_notebook_cells``)."""
     monkeypatch.chdir(tmp_path)  # where the notebook would write its files
     mutation = next(m for m in MUTATIONS if m.exercise == exercise and m.slip == WHOLE_RUN[exercise])
     notebook = jupytext.read(SOLUTIONS / f"{exercise}.py")
@@ -628,7 +679,7 @@ def test_the_notebook_runs_to_the_end_with_a_wrong_answer(exercise, tmp_path, mo
     holding = [i for i, source in enumerate(cells) if mutation.old in source and "def check_" not in source]
     assert len(holding) == 1
     cells[holding[0]] = mutate(cells[holding[0]], mutation.old, mutation.new)
-    printed = run_notebook_cells(cells)
+    printed = run_notebook_cells(up_to_the_learners_work(exercise, cells))
     # the wrong task is not right yet; the untouched tasks still pass: the notebook, not only this test, judges fairly
     wanted = [(task, "[not right yet]" if task == mutation.task else "[correct]") for task in tasks_of(exercise)]
     assert verdicts(printed) == wanted, printed
@@ -638,11 +689,11 @@ def test_the_notebook_runs_to_the_end_with_a_wrong_answer(exercise, tmp_path, mo
 
 @pytest.mark.parametrize("exercise", sorted(WHOLE_RUN))
 def test_the_exercise_runs_to_the_end_as_handed_out(exercise, tmp_path, monkeypatch):
-    """The generated exercise, nothing done yet, runs to its end: each check says its task is not done and
-    the cells that use a task wait for it. (This replaced the exercises' nbval runs, a kernel each for the
-    same cells, none of them with its output compared.)"""
+    """The generated exercise, nothing done yet, runs to its end (or to the last cell that uses a task): each
+    check says its task is not done and the cells that use a task wait for it. (This replaced the exercises'
+    nbval runs, a kernel each for the same cells, none of them with its output compared.)"""
     monkeypatch.chdir(tmp_path)
-    printed = run_notebook_cells(code_cells(exercise, ROOT / "exercises"))
+    printed = run_notebook_cells(up_to_the_learners_work(exercise, code_cells(exercise, ROOT / "exercises")))
     assert verdicts(printed) == [(task, "[not done yet]") for task in tasks_of(exercise)], printed
     if exercise != "03_improvements":  # 03's comparison uses the package's versions and never waits
         assert "wait" in printed, printed
