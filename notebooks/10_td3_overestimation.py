@@ -169,6 +169,8 @@ VARIANTS = {
 }
 CHAIN = list(VARIANTS)[:4]  # the cumulative path from DDPG to TD3
 ALONE = ["+ clipped double-Q", "smoothing alone", "delay alone"]  # each change alone on DDPG
+# quick mode (tests): DDPG and TD3, whose runs take every path of the cells below (twins, smoothing, delay)
+VARIANTS = budget(VARIANTS, {name: VARIANTS[name] for name in ("DDPG", "+ delayed updates (TD3)")})
 SEEDS = budget([0, 1, 2], [0])
 EPISODES = budget(100, 1)
 SETTINGS = {"episodes": EPISODES, "update_every": 50, "probe_every": budget(10, 1),
