@@ -1,6 +1,8 @@
 """Repository-wide pytest settings: notebooks run in quick mode and compare only what is stable."""
 
+import atexit
 import os
+import sys
 
 # nbval's kernels inherit this process's environment: every notebook runs its
 # tiny DDPG_QUICK budget under the tests unless DDPG_QUICK is set otherwise.
@@ -25,13 +27,26 @@ os.environ.setdefault("RAY_worker_niceness", "0")
 
 def pytest_configure(config):
     """nbval's kernels start one at a time across the workers, their start-up failures readable;
-    the run ends with its time against the suite's budget (``tools/time_budget.py``), once, in the controller."""
+    the run ends with its time against the suite's budget (``tools/time_budget.py``), once, in the controller;
+    an xdist worker exits without the interpreter's teardown (``exit_without_teardown``)."""
     from tools.kernel_start import install
     from tools.time_budget import TimeBudget
 
     install()
     if not hasattr(config, "workerinput"):  # not in an xdist worker
         config.pluginmanager.register(TimeBudget(), "time-budget")
+    else:
+        atexit.register(exit_without_teardown)
+
+
+def exit_without_teardown() -> None:
+    """An xdist worker's last step, after it has sent its results and the exit handlers registered since it
+    started (TensorFlow's, Ray's) have run: leave without the interpreter's teardown. A worker that has run
+    hundreds of agents under TensorFlow took seconds to free them all, and the controller waits for both
+    workers before it prints the summary."""
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(0)
 
 
 def pytest_collectstart(collector):
