@@ -30,8 +30,7 @@ row = {{"reported": intra_op_threads()}}
 if {run!r}:
     from ddpg_tf.experiments.sweep import evaluate_config
     row.update(evaluate_config({{"tau": 0.005}}, 0, **{tiny!r}))
-else:
-    tf.function(lambda a: tf.matmul(a, a), jit_compile=True)(tf.ones((64, 64))).numpy()
+tf.function(lambda a: tf.matmul(a, a), jit_compile=True)(tf.ones((64, 64))).numpy()
 row["xla_threads"] = sum(
     open(f"/proc/self/task/{{task}}/comm").read().strip() == "tf_XLAEigen" for task in os.listdir("/proc/self/task"))
 print(json.dumps(row))
@@ -54,10 +53,12 @@ linux_only = pytest.mark.skipif(not Path("/proc/self/task").is_dir(), reason="co
 
 
 @linux_only
-@pytest.mark.parametrize(("threads", "env"), [(3, None), (None, {"TF_NUM_INTRAOP_THREADS": "1"}), (None, None)])
+@pytest.mark.parametrize(("threads", "env"), [(3, None), (None, None)])
 def test_the_reported_count_is_the_number_of_threads_xla_runs_on(threads, env):
+    """Set by ``use_intra_op_threads``, and TensorFlow's default (the count set by ``TF_NUM_INTRAOP_THREADS``
+    is the worker test's below, in the same child as its run)."""
     row = child(threads, env=env)
-    expected = threads or (1 if env else schedulable_cpus())
+    expected = threads or schedulable_cpus()
     assert row["reported"] == row["xla_threads"] == expected
 
 
@@ -71,9 +72,13 @@ def test_the_count_cannot_change_once_tensorflow_runs():
         use_intra_op_threads(0)
 
 
+@linux_only
 def test_a_worker_on_this_processs_count_gives_this_processs_digits():
-    """What a process pool or a Ray trial must do: the count of the run it is compared with, before TensorFlow runs."""
+    """What a process pool or a Ray trial must do: the count of the run it is compared with, before TensorFlow runs.
+    The child gets it as the pool's workers do, ``TF_NUM_INTRAOP_THREADS`` in its environment, and reports it
+    truly (XLA's pool counted, as above). (One child where there were two: the environment's count alone was
+    a child of the test above.)"""
     here = evaluate_config({"tau": 0.005}, 0, **TINY)
-    there = child(intra_op_threads(), run=True)
-    assert there["threads"] == here["threads"] == intra_op_threads()
+    there = child(env={"TF_NUM_INTRAOP_THREADS": str(intra_op_threads())}, run=True)
+    assert there["threads"] == there["reported"] == there["xla_threads"] == here["threads"] == intra_op_threads()
     assert (there["final_return"], there["train_rewards"]) == (here["final_return"], here["train_rewards"])
