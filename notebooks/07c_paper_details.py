@@ -216,7 +216,7 @@ probe_states = np.stack([np.cos(angles), np.sin(angles), speeds], axis=1).astype
 EARLY_STEPS = budget(2_000, 100)
 EARLY_VARIANTS = {"default (Keras init, no decay)": {}, "paper's output layers": {"final_layer_init": 3e-3}}
 for variant, options in EARLY_VARIANTS.items():
-    for seed in (0, 4):
+    for seed in budget((0, 4), (4,)):  # quick mode (tests): seed 4 alone, the same code
         env = gym.make("Pendulum-v1")
         agent = FastDDPGAgent.from_env(env, seed=seed, **options)  # as train_and_test trains
         train(agent, env, 10**9, seed=seed, update_every=50, max_total_steps=EARLY_STEPS, verbose=False)
