@@ -361,6 +361,8 @@ RUNS = {
     "LunarLander-v3": ({"continuous": True}, budget(60_000, 150)),
     "BipedalWalker-v3": ({}, budget(60_000, 150)),
 }
+# quick mode (tests): two of the tasks, both branches of changed_settings
+RUNS = budget(RUNS, {env_id: RUNS[env_id] for env_id in ("MountainCarContinuous-v0", "LunarLander-v3")})
 results = {}
 if ok_task2 and ok_task3:
     for env_id, (env_kwargs, steps) in RUNS.items():
