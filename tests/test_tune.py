@@ -27,7 +27,8 @@ TINY = {"episodes": 1, "test_episodes": 1, "update_every": 50}  # it updates fro
 def test_the_runners_calls_and_the_tune_sweep_run_on_ray_as_they_do_here(tmp_path):
     from ddpg_tf.experiments.tune import tune_sweep
 
-    ray.init(include_dashboard=False, logging_level="ERROR", log_to_driver=False)
+    # one CPU: the jobs and trials run one at a time, and the second trial runs in the first one's worker
+    ray.init(num_cpus=1, include_dashboard=False, logging_level="ERROR", log_to_driver=False)
     try:
         # the runner's Ray backend: the call in a worker of Ray's, not this process, on the thread count given
         # (one job: each worker pays TensorFlow's import, and a second job showed nothing the first does not)

@@ -81,7 +81,8 @@ def tune_sweep(
             tune.with_resources(_run_trial, {"cpu": cpus_per_trial}),
             param_space={"trial": tune.grid_search(distinct), "threads": threads,
                          "run_settings": dict(run_settings)},  # fmt: skip
-            tune_config=tune.TuneConfig(metric="final_return", mode="max"),
+            # a trial's worker takes the next trial: TensorFlow loads once per worker, on the same thread count
+            tune_config=tune.TuneConfig(metric="final_return", mode="max", reuse_actors=True),
             run_config=tune.RunConfig(name=name, storage_path=storage, verbose=0),
         )
         results = tuner.fit()
