@@ -257,20 +257,23 @@ def check_adapt():
         f"with adoption=1.5 the grown scale should be 0.1 * 1.5 = {0.1 * 1.5:.6f}, got {fast}: use the argument "
         "when growing too"
     )
-    # Closing the loop on a real agent: the distance should settle near the target.
+    # Closing the loop on a real agent: a scale far too large (its actions about 2 apart from the actor's) must
+    # come down until the distance settles near the target.
     agent = check_agent(3, 1, 2.0, hidden_units=(32, 32), noise_type="parameter", noise_stddev=0.3, seed=0)
     rng = np.random.default_rng(0)
     for _ in range(200):
         agent.buffer.add(rng.normal(size=3), rng.uniform(-2, 2, 1), 0.0, rng.normal(size=3), False)
-    sigma = agent.noise.param_stddev
-    for _ in range(400):
-        sigma = adapt_param_stddev(sigma, agent.noise.distance(agent.buffer.uniform_sample(64).states), 0.3)
+    sigma = agent.noise.param_stddev = 1.0
+    agent.noise.perturb_actor()
+    for _ in range(80):
+        distance = agent.noise.distance(agent.buffer.uniform_sample(64).states)
+        sigma = adapt_param_stddev(sigma, distance, 0.3, adoption=1.1)
         agent.noise.param_stddev = sigma
         agent.noise.perturb_actor()  # a fresh perturbation at the new scale, as at each episode's end
     distance = np.mean([agent.noise.distance(agent.buffer.uniform_sample(64).states) for _ in range(5)])
     assert 0.15 < distance < 0.6, (
-        f"after 400 adaptations toward the target 0.3 the distance should be near 0.3 (0.15 to 0.6), "
-        f"it is {distance:.3f} with param_stddev {sigma:.4g}"
+        f"after 80 adaptations (adoption 1.1) from param_stddev 1.0 toward the target 0.3 the distance should be "
+        f"near 0.3 (0.15 to 0.6), it is {distance:.3f} with param_stddev {sigma:.4g}"
     )
 
 
