@@ -40,7 +40,8 @@ train: install
 
 ## Both optional extras, one after the other (two pips must not write into one venv at once).
 extras: install
-	$(MAKE) --no-print-directory -j1 install-ray install-sb3
+	$(MAKE) --no-print-directory install-ray
+	$(MAKE) --no-print-directory install-sb3
 
 ## A fresh venv's first imports compile TensorFlow's modules to bytecode: once, beside the extras' installs, where
 ## both test workers would otherwise compile the same modules at the same moment (about 10 s of a fresh make test).
