@@ -23,6 +23,9 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")
 # at nice 0, so a Ray worker got a sliver of a core and took minutes to import TensorFlow
 # (tests/test_tune.py: the runner's Ray backend and Tune). At nice 0 they share the cores fairly.
 os.environ.setdefault("RAY_worker_niceness", "0")
+# Tune's default CSV, JSON and TensorBoard loggers write per-trial files that the sweep's records do not come from
+# (about 7 s of tests/test_tune.py here, set in the process before Ray starts); Tune's experiment records remain.
+os.environ.setdefault("TUNE_DISABLE_AUTO_CALLBACK_LOGGERS", "1")
 
 
 def pytest_configure(config):

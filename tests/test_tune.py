@@ -24,12 +24,8 @@ ray = pytest.importorskip("ray", reason="Ray is the optional extra: pip install 
 TINY = {"episodes": 1, "test_episodes": 1, "update_every": 50}  # it updates from step 100 on
 
 
-def test_the_runners_calls_and_the_tune_sweep_run_on_ray_as_they_do_here(tmp_path, monkeypatch):
+def test_the_runners_calls_and_the_tune_sweep_run_on_ray_as_they_do_here(tmp_path):
     from ddpg_tf.experiments.tune import tune_sweep
-
-    # Tune's default CSV, JSON and TensorBoard loggers write per-trial files that the sweep's records do not come
-    # from (about 7 s of this test here); its own experiment records are still written
-    monkeypatch.setenv("TUNE_DISABLE_AUTO_CALLBACK_LOGGERS", "1")
 
     # one CPU: the jobs and trials run one at a time, and the second trial runs in the first one's worker
     ray.init(num_cpus=1, include_dashboard=False, logging_level="ERROR", log_to_driver=False)
