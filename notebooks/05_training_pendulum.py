@@ -108,7 +108,7 @@ print("critic parameters:", agent.critic.count_params())
 diagnostics = LearningDiagnostics(agent)
 start = time.perf_counter()
 rewards = train(agent, env, num_episodes=NUM_EPISODES, max_steps=200, batch_size=64, seed=0,
-                eval_every=EVAL_EVERY, eval_episodes=5, callbacks=[diagnostics])
+                eval_every=EVAL_EVERY, eval_episodes=budget(5, 1), callbacks=[diagnostics])
 train_seconds = time.perf_counter() - start
 steps = agent.buffer.size()  # every environment step was stored (fewer than the capacity)
 print(f"\n{len(rewards)} episodes, {steps} environment steps and about as many gradient steps "

@@ -161,7 +161,7 @@ print(f"Gaussian noise, sigma 0.5: RMS 0.5 at every step; the control in section
 # "uniform random" is what the warm-up steps do.
 
 # %%
-def explore_mountain_car(kind, seeds=(0, 1, 2), episodes=budget(3, 1)):
+def explore_mountain_car(kind, seeds=budget((0, 1, 2), (0,)), episodes=budget(3, 1)):
     rightmost, spans, reached = [], [], 0
     for seed in seeds:
         env = gym.make("MountainCarContinuous-v0")

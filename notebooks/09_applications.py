@@ -488,7 +488,7 @@ plt.show()
 
 # %%
 cooling_scaled = rescale_observations(gym.make(DATA_CENTRE_ID))
-cooling_episodes = budget(150, 2)
+cooling_episodes = budget(150, 1)
 cooling_agent = DDPGAgent.from_env(cooling_scaled, seed=0)
 print("low:", cooling_agent.action_low, " high:", cooling_agent.action_high)
 start = time.perf_counter()
