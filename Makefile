@@ -5,9 +5,8 @@ PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed-$(shell cksum requirements.txt | cut -d' ' -f1)
 RAY_STAMP := $(VENV)/.ray-$(shell cksum requirements-ray.txt | cut -d' ' -f1)
 SB3_STAMP := $(VENV)/.sb3-$(shell cksum benchmarks/requirements-sb3.txt | cut -d' ' -f1)
-BYTECODE_STAMP := $(VENV)/.bytecode-$(shell cksum requirements.txt | cut -d' ' -f1)
 
-.PHONY: install install-ray install-sb3 extras sweep sweep-ray environments published train test lab tensorboard notebooks solutions exercises benchmark benchmark-results learning-results lint clean
+.PHONY: install install-ray install-sb3 sweep sweep-ray environments published train test lab tensorboard notebooks solutions exercises benchmark benchmark-results learning-results lint clean
 
 ## pip installs without compiling its ~21 000 files to bytecode one after another (about a minute of one core
 ## here); Python compiles a module when it is first imported and keeps it (make test makes sure it may).
@@ -38,22 +37,10 @@ install-sb3: $(SB3_STAMP)
 train: install
 	$(PY) -m ddpg_tf train --env Pendulum-v1 --episodes 200 --seed 0 --out runs/pendulum
 
-## Both optional extras, one after the other (two pips must not write into one venv at once).
-extras: install
-	$(MAKE) --no-print-directory install-ray
-	$(MAKE) --no-print-directory install-sb3
-
-## A fresh venv's first imports compile TensorFlow's modules to bytecode: once, beside the extras' installs, where
-## both test workers would otherwise compile the same modules at the same moment (about 10 s of a fresh make test).
-$(BYTECODE_STAMP): $(STAMP)
-	env -u PYTHONDONTWRITEBYTECODE $(PY) -c "import ddpg_tf.agent, gymnasium, matplotlib.pyplot, nbval, xdist, jupytext"
-	rm -f $(VENV)/.bytecode-* && touch $@
-
 ## Everything CI runs, on two workers (conftest.py keeps each notebook's cells together; -n 0: one process).
 ## (env -u: where PYTHONDONTWRITEBYTECODE is set, as on this machine, no bytecode would be kept, and each of the
 ## suite's ~60 processes would compile TensorFlow's modules again.)
-test: install
-	$(MAKE) --no-print-directory -j2 extras $(BYTECODE_STAMP)
+test: install install-ray install-sb3
 	env -u PYTHONDONTWRITEBYTECODE $(PY) -m pytest -n 2 --dist loadgroup
 
 ## Re-execute every course notebook in full (real runs) and write the outputs into the .ipynb files.
