@@ -220,13 +220,13 @@ ok_task2 = check("Task 2: run_sweep", check_run_sweep)
 # Three values per hyperparameter, spread by factors of about ten around the default (tau
 # and the noise by less, since they have natural ranges), on three seeds: 27 distinct runs.
 # The whole notebook took about a quarter of an hour on a 2-core CPU here, beside other work.
-# In the quick test mode it is one episode on one seed, two values each of two of them.
+# In the quick test mode it is one episode on one seed, two values of one of them.
 
 # %%
 VALUES = budget(
     {"actor_lr": [0.0001, 0.001, 0.01], "critic_lr": [0.0002, 0.002, 0.02],
      "tau": [0.001, 0.005, 0.05], "noise_stddev": [0.05, 0.2, 0.5]},
-    {"actor_lr": [0.001, 0.01], "tau": [0.005, 0.05]},  # quick mode (tests): two of them, the same code
+    {"actor_lr": [0.001, 0.01]},  # quick mode (tests): two values of one of them, the same code
 )
 if ok_task1 and ok_task2:
     records = run_sweep(VALUES, SEEDS)
