@@ -50,56 +50,10 @@ def test_bad_settings_are_refused():
 
 
 SCRIPT = """
-import signal, sys
-signal.signal(signal.SIGINT, signal.default_int_handler)  # as in a terminal, even when started in the background
-from ddpg_tf.analysis.evaluation import train_and_test
-from ddpg_tf.experiments.runner import run_jobs
-if __name__ == "__main__":
-    jobs = [{"env_id": "Pendulum-v1", "seed": seed, "episodes": 500, "test_episodes": 1, "update_every": 50,
-             "hyperparameters": {"hidden_units": (8, 8), "jit_compile": False},
-             "checkpoint_dir": sys.argv[1] + f"/seed{seed}", "checkpoint_every": 1} for seed in range(3)]
-    try:
-        run_jobs(train_and_test, jobs, workers=1)
-    except KeyboardInterrupt:
-        print("stopped")
-"""
-
-
-def _interrupt_once(tmp_path: Path, script: str, started: Path) -> str:
-    """Run ``script`` in a process of its own, send it Ctrl-C once ``started`` exists, return what it printed."""
-    import signal
-    import subprocess
-    import sys
-    import time
-
-    (tmp_path / "run.py").write_text(script)
-    root = Path(__file__).resolve().parent.parent
-    command = [sys.executable, str(tmp_path / "run.py"), str(tmp_path)]
-    process = subprocess.Popen(command, cwd=root, stdout=subprocess.PIPE, text=True,
-                               env={**os.environ, "PYTHONPATH": str(root)})  # fmt: skip
-    deadline = time.monotonic() + 120
-    while not started.exists() and time.monotonic() < deadline:
-        time.sleep(0.2)
-    assert started.exists(), f"{started} never appeared"
-    process.send_signal(signal.SIGINT)
-    output, _ = process.communicate(timeout=300)  # a loaded 2-core machine: checkpointing and pool shutdown take time
-    return output
-
-
-def test_ctrl_c_stops_every_job_and_the_running_one_checkpoints(tmp_path):
-    import json
-
-    progress = tmp_path / "seed0" / "latest" / "progress.json"
-    output = _interrupt_once(tmp_path, SCRIPT, started=progress)  # the first job has checkpointed
-    assert "stopped" in output
-    assert not (tmp_path / "seed1").exists() and not (tmp_path / "seed2").exists()  # the queued jobs never started
-    assert 1 <= len(json.loads(progress.read_text())["rewards"]) < 500
-
-
-WRAPPING_SCRIPT = """
 import signal, sys, time
 from pathlib import Path
-signal.signal(signal.SIGINT, signal.default_int_handler)
+signal.signal(signal.SIGINT, signal.default_int_handler)  # as in a terminal, even when started in the background
+from ddpg_tf.analysis.evaluation import train_and_test
 from ddpg_tf.experiments.runner import run_jobs
 
 
@@ -112,15 +66,54 @@ def wrapping_job(marker, seconds):
 
 
 if __name__ == "__main__":
-    jobs = [{"marker": sys.argv[1] + f"/job{i}", "seconds": 60} for i in range(3)]
+    out = sys.argv[1]
+    jobs = [{"env_id": "Pendulum-v1", "seed": seed, "episodes": 500, "test_episodes": 1, "update_every": 50,
+             "hyperparameters": {"hidden_units": (8, 8), "jit_compile": False},
+             "checkpoint_dir": out + f"/seed{seed}", "checkpoint_every": 1} for seed in range(3)]
     try:
-        run_jobs(wrapping_job, jobs, workers=1)
+        run_jobs(train_and_test, jobs, workers=1)
     except KeyboardInterrupt:
-        print("stopped")
+        print("the trainings stopped", flush=True)
+    try:
+        run_jobs(wrapping_job, [{"marker": out + f"/job{i}", "seconds": 60} for i in range(3)], workers=1)
+    except KeyboardInterrupt:
+        print("the wrapping jobs stopped", flush=True)
 """
 
 
-def test_ctrl_c_stops_the_worker_even_when_the_job_turns_it_into_another_error(tmp_path):
-    output = _interrupt_once(tmp_path, WRAPPING_SCRIPT, started=tmp_path / "job0")
-    assert "stopped" in output
+def _interrupt(tmp_path: Path, script: str, started: list[Path]) -> str:
+    """Run ``script`` in a process of its own, send it Ctrl-C once each of ``started`` exists, in turn; return
+    what it printed."""
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    (tmp_path / "run.py").write_text(script)
+    root = Path(__file__).resolve().parent.parent
+    command = [sys.executable, str(tmp_path / "run.py"), str(tmp_path)]
+    process = subprocess.Popen(command, cwd=root, stdout=subprocess.PIPE, text=True,
+                               env={**os.environ, "PYTHONPATH": str(root)})  # fmt: skip
+    for path in started:
+        deadline = time.monotonic() + 120
+        while not path.exists() and time.monotonic() < deadline:
+            time.sleep(0.2)
+        assert path.exists(), f"{path} never appeared"
+        process.send_signal(signal.SIGINT)
+    output, _ = process.communicate(timeout=300)  # a loaded 2-core machine: checkpointing and pool shutdown take time
+    return output
+
+
+def test_ctrl_c_stops_every_job_and_the_running_one_checkpoints_even_a_job_that_turns_it_into_another_error(tmp_path):
+    """Two pools in turn in one process, which pays TensorFlow's import once (they were two tests, a process
+    each): Ctrl-C while the first pool's job trains (it checkpoints, and the queued jobs never start), then
+    while the second's job turns the interrupt into another error, as library code may (the worker stops
+    rather than take the next job)."""
+    import json
+
+    progress = tmp_path / "seed0" / "latest" / "progress.json"  # the first job has checkpointed
+    output = _interrupt(tmp_path, SCRIPT, [progress, tmp_path / "job0"])
+    assert "the trainings stopped" in output and "the wrapping jobs stopped" in output, output
+    assert not (tmp_path / "seed1").exists() and not (tmp_path / "seed2").exists()  # the queued jobs never started
+    assert 1 <= len(json.loads(progress.read_text())["rewards"]) < 500
     assert not (tmp_path / "job1").exists()  # the worker stopped rather than take the next job
