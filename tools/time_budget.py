@@ -4,7 +4,7 @@ Timings move with the machine and its load, so a timed test would fail on a slow
 work. Instead every run ends with the total against ``SUITE_SECONDS`` and the tests that took
 longer than ``TEST_SECONDS`` (setup, call and teardown together, as ``--durations`` counts
 them), so that a slow test or a slower suite shows where everyone looks. The budget is the one
-``make test`` is held to on the 2-core machine (README).
+``make test`` is held to on the 2-core machine (README), less the installing before pytest starts.
 """
 
 from __future__ import annotations
@@ -14,7 +14,9 @@ from collections import defaultdict
 from collections.abc import Iterable
 from typing import Any
 
-SUITE_SECONDS = 600.0
+# pytest's share of make test's 10 minutes on the 2-core machine: installing from nothing (requirements.txt and the
+# two extras) took about a minute of the fresh clone's make test (README), which pytest does not see.
+SUITE_SECONDS = 540.0
 TEST_SECONDS = 20.0
 FILES_LISTED = 12
 
@@ -31,7 +33,8 @@ def summary(wall_seconds: float, seconds: dict[str, float], workers: int) -> lis
     """The lines of the report: the total against the budget, then each test over its budget, slowest first."""
     over = sorted(((s, nodeid) for nodeid, s in seconds.items() if s > TEST_SECONDS), reverse=True)
     verdict = "within" if wall_seconds <= SUITE_SECONDS else f"over by {wall_seconds - SUITE_SECONDS:.0f} s"
-    lines = [f"time budget: {wall_seconds:.0f} s in pytest of {SUITE_SECONDS:.0f} s ({verdict}); "
+    lines = [f"time budget: {wall_seconds:.0f} s in pytest of {SUITE_SECONDS:.0f} s, make test's 10 minutes less "
+             f"installing ({verdict}); "
              f"{sum(seconds.values()):.0f} s of test time on {workers} worker(s); "
              f"{len(over)} of {len(seconds)} tests over {TEST_SECONDS:.0f} s"]  # fmt: skip
     lines += [f"  {s:6.1f} s  {nodeid}" for s, nodeid in over]
