@@ -229,7 +229,9 @@ def train_for_steps(env_id: str, env_kwargs: dict, agent_settings: dict, steps: 
 
 # %%
 def check_train_for_steps():
-    fast = {"jit_compile": False, "hidden_units": (32,)}  # no XLA compilation, small networks: a quick run
+    # no XLA compilation, small networks and no gradient step (learning_starts above the runs' steps): a quick run,
+    # since what it checks (what was built, trained and tested, and how) does not depend on learning
+    fast = {"jit_compile": False, "hidden_units": (32,), "learning_starts": 1000}
     with runs_recorded() as recorded:  # every episode it runs, with its reset seed, length and actions
         run = train_for_steps("LunarLander-v3", {"continuous": True}, fast, steps=250, warmup_steps=100, seed=2,
                               test_episodes=3)
@@ -291,9 +293,8 @@ def check_train_for_steps():
     check_tested(recorded, agent, run["test_mean"], episodes=3, first_seed=10_002, name="test_mean",
                  call="test_agent(agent, env, test_episodes, limit, seed=10_000 + seed, verbose=False)")
     assert run["seconds"] > 0, f"'seconds' should be the training's wall time, above 0, got {run['seconds']!r}"
-    with runs_recorded() as recorded:  # the counts alone: an agent that never updates (nothing to compile)
-        short = train_for_steps("Pendulum-v1", {}, {**fast, "learning_starts": 1000}, steps=230, max_steps=1,
-                                test_episodes=1)
+    with runs_recorded() as recorded:
+        short = train_for_steps("Pendulum-v1", {}, fast, steps=230, max_steps=1, test_episodes=1)
     assert len(short["history"]) == 230 and short["steps"][-1] == 230, (
         f"with max_steps=1 a budget of 230 steps is 230 one-step episodes; got {len(short['history'])} episodes "
         f"and {short['steps'][-1] if short['steps'] else 0} steps: pass max_steps on to train, and a num_episodes "

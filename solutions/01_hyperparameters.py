@@ -74,8 +74,10 @@ def final_test_return(hyperparameters: dict, seed: int, episodes: int = EPISODES
 
 # %%
 def check_final_test_return():
-    # no XLA compilation and small networks: a quick run (what it checks does not depend on their size)
-    changed = {"actor_lr": 0.01, "noise_stddev": 0.5, "jit_compile": False, "hidden_units": (32,)}
+    # no XLA compilation, small networks and no gradient step (learning_starts above the run's 400 steps): a quick
+    # run, since what it checks (what was built, trained and tested, and how) does not depend on learning
+    changed = {"actor_lr": 0.01, "noise_stddev": 0.5, "jit_compile": False, "hidden_units": (32,),
+               "learning_starts": 1000}
     with runs_recorded() as run:  # the agents built and every episode run (reset seeds, actions) in the call
         first = final_test_return(changed, seed=3, episodes=2)
     assert isinstance(first, float), f"return a float (float(np.mean(...))), got {type(first).__name__}"
