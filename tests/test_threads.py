@@ -53,11 +53,11 @@ linux_only = pytest.mark.skipif(not Path("/proc/self/task").is_dir(), reason="co
 
 
 @linux_only
-@pytest.mark.parametrize(("threads", "env"), [(3, None), (None, None)])
-def test_the_reported_count_is_the_number_of_threads_xla_runs_on(threads, env):
+@pytest.mark.parametrize("threads", [3, None])
+def test_the_reported_count_is_the_number_of_threads_xla_runs_on(threads):
     """Set by ``use_intra_op_threads``, and TensorFlow's default (the count set by ``TF_NUM_INTRAOP_THREADS``
     is the worker test's below, in the same child as its run)."""
-    row = child(threads, env=env)
+    row = child(threads)
     expected = threads or schedulable_cpus()
     assert row["reported"] == row["xla_threads"] == expected
 
