@@ -561,7 +561,7 @@ def learners_work(exercise: str, cells: list[str]) -> list[bool]:
     names = {f"ok_task{task}" for task in tasks_of(exercise)}
     for task in tasks_of(exercise):
         for source in task_sources(exercise, task)[1:]:
-            names |= {node.name for node in ast.parse(source).body if isinstance(node, ast.FunctionDef | ast.ClassDef)}
+            names |= bound_names(ast.parse(source))
     uses = []
     for source in cells:
         tree = ast.parse(without_magics(source))
@@ -592,12 +592,12 @@ def bound_names(tree: ast.Module) -> set[str]:
 
 def up_to_the_learners_work(exercise: str, cells: list[str]) -> list[str]:
     """The cells up to the last one that uses the learner's work. The ones after it (03's comparison of the
-    package's options, about 20 s in the quick mode) use the package alone and give the same output whatever
-    the tasks hold: they are the solution's own cells, and its whole run, which runs every cell, runs them."""
+    package's options) use the package alone and give the same output whatever the tasks hold: they are the
+    solution's own cells, and its whole run, which runs every cell, runs them."""
     uses = learners_work(exercise, cells)
     last = max(i for i, used in enumerate(uses) if used)
-    rest = cells[last + 1:]
-    assert rest == code_cells(exercise)[len(code_cells(exercise)) - len(rest):], "the cells left out are the solution's"
+    rest, solution = cells[last + 1:], code_cells(exercise)
+    assert rest == solution[len(solution) - len(rest):], "the cells left out are the solution's"
     return cells[: last + 1]
 
 
