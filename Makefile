@@ -8,27 +8,33 @@ SB3_STAMP := $(VENV)/.sb3-$(shell cksum benchmarks/requirements-sb3.txt | cut -d
 
 .PHONY: install install-ray install-sb3 sweep sweep-ray environments published train test lab tensorboard notebooks solutions exercises benchmark benchmark-results learning-results lint clean
 
-## pip installs without compiling its ~21 000 files to bytecode one after another (about a minute of one core
-## here); Python compiles a module when it is first imported and keeps it (make test makes sure it may).
+UV := $(VENV)/bin/uv
+
+## uv installs what pip would, the same pinned releases, in about a third of the time (it fetches and unpacks
+## in parallel), and like `pip --no-compile` leaves the ~21 000 files uncompiled: Python compiles a module when
+## it is first imported and keeps it (make test makes sure it may).
 $(STAMP): requirements.txt pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
-	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet --no-compile -r requirements.txt
-	$(PY) -m pip install --quiet --no-deps -e .
+	$(PY) -m pip install --quiet uv==0.13.15
+	$(UV) pip install --quiet --python $(PY) -r requirements.txt
+	$(UV) pip install --quiet --python $(PY) --no-deps -e .
 	rm -f $(VENV)/.installed-* && touch $@
 
 install: $(STAMP)
 
 ## The optional extra: Ray Tune for sweeps that scale out (make test needs it for tests/test_tune.py).
 $(RAY_STAMP): $(STAMP) requirements-ray.txt
-	$(PY) -m pip install --quiet --no-compile -r requirements-ray.txt
+	$(UV) pip install --quiet --python $(PY) -r requirements-ray.txt
 	rm -f $(VENV)/.ray-* && touch $@
 
 install-ray: $(RAY_STAMP)
 
 ## Stable-Baselines3 (PyTorch, CPU): the peer of benchmarks/sb3_zoo.py and speed.py --sb3 (make test checks sb3_zoo.py).
+## torch comes through pip, which reads the machine's own pip settings (here a CPU build kept on disk); uv reads no
+## pip settings and would fetch PyPI's torch, a CUDA build of several GB. uv then adds the rest, torch's deps included.
 $(SB3_STAMP): $(STAMP) benchmarks/requirements-sb3.txt
-	$(PY) -m pip install --quiet --no-compile -r benchmarks/requirements-sb3.txt
+	$(PY) -m pip install --quiet --no-compile --no-deps $$(grep '^torch==' benchmarks/requirements-sb3.txt)
+	$(UV) pip install --quiet --python $(PY) -r benchmarks/requirements-sb3.txt
 	rm -f $(VENV)/.sb3-* && touch $@
 
 install-sb3: $(SB3_STAMP)

@@ -15,8 +15,8 @@ from collections.abc import Iterable
 from typing import Any
 
 # pytest's share of make test's 10 minutes on the 2-core machine: installing from nothing (requirements.txt and the
-# two extras) took about a minute of the fresh clone's make test (README), which pytest does not see.
-SUITE_SECONDS = 540.0
+# two extras, uv) took about 26 s of the fresh clone's make test (README), which pytest does not see.
+SUITE_SECONDS = 570.0
 TEST_SECONDS = 20.0
 FILES_LISTED = 12
 
