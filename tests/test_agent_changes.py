@@ -2,9 +2,6 @@
 
 from __future__ import annotations
 
-import subprocess
-import sys
-
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -130,15 +127,13 @@ def test_a_learners_subclass_goes_through_make_agent_and_train_and_test():
         make_agent(env, agent_type=MarkedAgent, twin_critics=True)
 
 
-def test_a_saved_td3_agent_loads_where_td3_is_imported_and_says_how_where_it_is_not(tmp_path):
+def test_a_saved_td3_agent_loads_where_td3_is_imported(tmp_path):
+    # where only the core is imported, loading it names the import it needs: tests/test_package_layout.py's
+    # fresh interpreter checks that
     agent = agent_with_transitions(twin_critics=True, target_policy_noise=0.2, policy_delay=2)
     agent.save(tmp_path / "td3")
     assert type(DDPGAgent.load(tmp_path / "td3")) is TD3Agent  # imported here: found
     assert type(load_any_agent(tmp_path / "td3")) is TD3Agent
-    code = ("from ddpg_tf.agent import DDPGAgent\n"
-            f"try:\n    DDPGAgent.load({str(tmp_path / 'td3')!r})\nexcept ValueError as error:\n    print(error)")
-    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    assert "import TD3Agent first" in done.stdout and "load_any_agent" in done.stdout
     restored = load_any_agent(tmp_path / "td3")
     assert all(np.array_equal(a, b) for a, b in zip(weights_of(restored), weights_of(agent)))
 

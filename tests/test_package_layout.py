@@ -96,22 +96,33 @@ def test_the_graph_sees_function_level_imports():
     assert "ddpg_tf.training" in edges["ddpg_tf.analysis.evaluation"]
 
 
-def loaded_after(*statements: str) -> list[list[str]]:
-    """The package's modules loaded after each statement in turn, in one fresh interpreter."""
+def loaded_after(*statements: str, then: str = "") -> tuple[list[list[str]], str]:
+    """The package's modules loaded after each statement in turn, in one fresh interpreter, and what ``then``
+    (run after them) printed."""
     listing = "print(json.dumps(sorted(m for m in sys.modules if m.startswith('ddpg_tf'))))"
     code = "import sys, json\n" + "".join(f"{statement}\n{listing}\n" for statement in statements)
+    code += "print('--- then')\n" + then
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    return [json.loads(line) for line in done.stdout.strip().splitlines()[-len(statements):]]
+    listings, printed = done.stdout.split("--- then\n")
+    return [json.loads(line) for line in listings.strip().splitlines()[-len(statements):]], printed
 
 
-def test_one_name_loads_its_own_module_and_the_agent_the_core_only():
-    """One interpreter for both (each fresh interpreter imports TensorFlow): ``from ddpg_tf import ReplayBuffer``
-    loads the buffer's module and not the agent's; ``import ddpg_tf.agent`` then loads no folder's module."""
-    one_name, agent = loaded_after("from ddpg_tf import ReplayBuffer", "import ddpg_tf.agent")
+def test_one_name_loads_its_own_module_and_the_core_no_folder_nor_a_saved_td3_agent(tmp_path):
+    """One fresh interpreter (each imports TensorFlow): ``from ddpg_tf import ReplayBuffer`` loads the buffer's
+    module and not the agent's; ``import ddpg_tf.agent`` then loads no folder's module, and there loading a saved
+    TD3 agent, whose class lives in a folder, says which import it needs rather than building another agent.
+    (The last was a fresh interpreter of tests/test_agent_changes.py's; the parent saves the agent.)"""
+    from tests.helpers import agent_with_transitions
+
+    agent_with_transitions(twin_critics=True, target_policy_noise=0.2, policy_delay=2).save(tmp_path / "td3")
+    load = (f"from ddpg_tf.agent import DDPGAgent\ntry:\n    DDPGAgent.load({str(tmp_path / 'td3')!r})\n"
+            "except ValueError as error:\n    print(error)")  # fmt: skip
+    (one_name, agent), printed = loaded_after("from ddpg_tf import ReplayBuffer", "import ddpg_tf.agent", then=load)
     assert "ddpg_tf.replay_buffer" in one_name
     assert "ddpg_tf.agent" not in one_name and "ddpg_tf.training" not in one_name, one_name
     assert "ddpg_tf.agent" in agent
     assert not [name for name in agent if name.count(".") >= 1 and name.split(".")[1] in FOLDERS], agent
+    assert "import TD3Agent first" in printed and "load_any_agent" in printed, printed
 
 
 @pytest.mark.parametrize("name", sorted(__import__("ddpg_tf").__all__))
