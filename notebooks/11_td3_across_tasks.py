@@ -694,15 +694,16 @@ plt.show()
 # showed above.
 
 # %% [markdown]
-# **And on BipedalWalker.** Of our three runs storing cut-offs as terminal, one walks: seed 1
-# tests at 183.5, beside the zoo's 197.5, and the other two test at −116.9 and −122.1. Two
-# of the three trained better than any default run of ours, the third like them, and all
-# three below the zoo's run (the training table above). The walking run's last evaluation is
-# the best of its final stretch: like the zoo's run, a policy caught at its best; the other
-# two's evaluations swing and end low. Three runs against three rank nothing (the interval
-# for $P$ runs from 0.33 to 1.00): one of three walking where none of three did is a lead for
-# the zoo's handling of cut-offs, not yet a finding. The minutes are no speed comparison: the
-# runs marked contended shared their core with other work.
+# **And on BipedalWalker.** Of our four runs storing cut-offs as terminal, one walks: seed 1
+# tests at 183.5, beside the zoo's 197.5; seeds 0, 2 and 3 do not (the table above). Three
+# of the four trained better than any default run of ours, the fourth like them, and all
+# four below the zoo's run (the training table above). The walking run's last evaluation is
+# the best of its final stretch: like the zoo's run, a policy caught at its best. The other
+# three's evaluations swing and end low, seed 3's after reaching 203.6 in its final stretch.
+# Four runs against three rank nothing (the interval for $P$ runs from 0.33 to 1.00): one of
+# four walking where none of three did is a lead for the zoo's handling of cut-offs, not yet
+# a finding. The minutes are no speed comparison: the runs marked contended shared their
+# core with other work.
 
 # %% [markdown]
 # **Stable-Baselines3 on BipedalWalker, the zoo's way.** Its two runs, SB3 2.9 storing
@@ -711,7 +712,7 @@ plt.show()
 # −45.1 and −94.8, below the zoo's 16.9 (the training table above). Both walked at times,
 # their evaluations swing, and both end low (−108.9 and −91.6). So the field's reference
 # DDPG, with the zoo's settings and its handling of cut-offs on today's software, falls short
-# of the zoo's figure on both seeds, as two of our three runs stored that way do. Two runs
+# of the zoo's figure on both seeds, as three of our four runs stored that way do. Two runs
 # against three rank nothing (the table's interval for $P$ runs from 0.00 to 1.00). Their
 # minutes are no speed figure: each was resumed twice, and shared its core or was paused.
 
@@ -721,7 +722,7 @@ plt.show()
 # and Stable-Baselines3's looked alike. On BipedalWalker none of the tested differences does:
 # not the settings (the zoo's own files), not our implementation (Stable-Baselines3's DDPG,
 # stored the zoo's way, does not walk at its end either), and not the handling of cut-offs
-# alone (one of our three runs stored that way walks, the other two do not). The zoo's run
+# alone (one of our four runs stored that way walks, the other three do not). The zoo's run
 # trained better than every run here, and its figure tests its policy at its best moment.
 # What else it had, Stable-Baselines3 1.0 on gym's older task or one fortunate seed, these
 # runs cannot tell.
@@ -746,7 +747,7 @@ plt.show()
 #   terminal, the zoo's way, does not explain it: three runs of ours tested like ours, and so
 #   did Stable-Baselines3's own DDPG, three runs each way. On BipedalWalker the zoo's run
 #   trained better than ours until the end, and none of the tested differences explains its
-#   figure: of three runs of ours stored the zoo's way one walks and two do not, and
+#   figure: of four runs of ours stored the zoo's way one walks and three do not, and
 #   Stable-Baselines3's own DDPG stored that way walks on neither of its two runs.
 #
 # The lesson reaches past DDPG and TD3: a final test is one point on a curve that swings, so
