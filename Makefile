@@ -69,7 +69,7 @@ tensorboard: install
 ## JupyterLab on the course; a double click opens a .py as a notebook (.jupyterlab/settings/overrides.json:
 ## defaults only, your own JupyterLab settings still win). More options: make lab ARGS="--port 8899 --no-browser"
 lab: install
-	$(PY) -m pip install --quiet jupyterlab==4.6.6
+	$(UV) pip install --quiet --python $(PY) jupyterlab==4.6.6
 	$(PY) -m jupyter lab --LabApp.app_settings_dir="$(CURDIR)/.jupyterlab/settings" \
 		$(if $(filter 0,$(shell id -u)),--allow-root,) $(ARGS)
 
