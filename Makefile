@@ -10,7 +10,7 @@ SB3_STAMP := $(VENV)/.sb3-$(shell cksum benchmarks/requirements-sb3.txt | cut -d
 
 UV := $(VENV)/bin/uv
 
-## uv installs what pip would, the same pinned releases, in about a third of the time (it fetches and unpacks
+## uv installs what pip would, the same pinned releases, in about half the time (it fetches and unpacks
 ## in parallel), and like `pip --no-compile` leaves the ~21 000 files uncompiled: Python compiles a module when
 ## it is first imported and keeps it (make test makes sure it may).
 $(STAMP): requirements.txt pyproject.toml
